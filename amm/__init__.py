@@ -1,0 +1,1 @@
+"""Assumed-mode model of the paper (FOAM, TLAM): filled in by the AMM issue."""
