@@ -1,0 +1,1 @@
+"""Where the routes meet: scenes, reconciliation, studies, reports and the ``flexsat`` CLI."""

@@ -1,0 +1,163 @@
+"""``flexsat`` command line: argument parsing, dispatch and printing only.
+
+Every user error (bad option value, bad scene file, impossible request) ends with one line on
+stderr and exit code 2, and nothing written.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from . import fe_commands, plots
+from .output import frequency_table, to_json, write_csv
+from .scene import PAPER_SCENE, Scene, SceneError, fe_beam, load_scene
+
+__all__ = ["main", "build_parser"]
+
+EXIT_USAGE = 2
+
+
+class UsageError(Exception):
+    """A request the CLI refuses; the message is printed as is."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, no usage block
+        raise UsageError(f"{self.prog}: error: {message}")
+
+
+def _scene(args: argparse.Namespace) -> Scene:
+    return load_scene(args.scene) if args.scene else PAPER_SCENE
+
+
+def _title(payload: dict) -> str:
+    mesh = f"{payload['elements']} elements" if payload.get("elements") else ""
+    return (f"{payload['method'].upper()} {payload['model']}, plane {payload['plane']}, "
+            f"omega = {payload['omega_rad_s']:g} rad/s  ({mesh})")
+
+
+def _cmd_frequencies(args: argparse.Namespace) -> str:
+    beam = fe_beam(_scene(args), args.plane)
+    payload = fe_commands.frequencies_payload(beam, args.model, args.omega, args.count,
+                                              args.elements)
+    return to_json(payload) if args.json else frequency_table(payload, _title)
+
+
+def _cmd_critical(args: argparse.Namespace) -> str:
+    beam = fe_beam(_scene(args), args.plane)
+    payload = fe_commands.critical_speed_payload(beam, args.model, args.elements)
+    if args.json:
+        return to_json(payload)
+    speed = payload["critical_speed_rad_s"]
+    if speed is None:
+        return (f"{args.model} (plane {beam.plane}) has no critical speed: "
+                "the lowest omega^2 stays positive at every spin speed")
+    return f"{args.model} critical speed (plane {beam.plane}): {speed:.12g} rad/s"
+
+
+def _cmd_campbell(args: argparse.Namespace) -> str:
+    import fem_beam
+
+    beam = fe_beam(_scene(args), args.plane)
+    result = fem_beam.campbell(beam, args.model, args.omega_max, args.points, args.count,
+                               args.elements)
+    header, rows = fe_commands.campbell_rows(result)
+    if args.plot:
+        figure = plots.campbell_figure(result.omega_rad_s, {args.model: result.eigenvalues_rad2_s2},
+                                       f"Campbell diagram, FE {args.model}, plane {beam.plane}")
+        plots.save_figure(figure, args.plot)
+    if args.csv:
+        write_csv(args.csv, header, rows)
+    summary = (f"FE {args.model} Campbell sweep: {args.points} speeds on [0, {args.omega_max:g}]"
+               f" rad/s, {result.elements} elements, reduced basis from "
+               f"{len(result.basis_speeds_rad_s)} speeds, checked error "
+               f"{result.reduction_error:.2e}")
+    if args.csv or args.plot:
+        return summary
+    lines = [summary, ",".join(header)]
+    lines += [",".join("" if v is None else f"{v:.10g}" for v in row) for row in rows]
+    return "\n".join(lines)
+
+
+def _cmd_modes(args: argparse.Namespace) -> str:
+    beam = fe_beam(_scene(args), args.plane)
+    payload = fe_commands.write_modes(args.vtu, beam, args.omega, args.model, args.count,
+                                      args.elements)
+    return f"wrote {payload['count']} {args.model} mode shapes at {args.omega:g} rad/s to " \
+           f"{payload['vtu']}"
+
+
+def _common(parser: argparse.ArgumentParser, elements: bool = True) -> None:
+    parser.add_argument("--method", choices=["fe"], default="fe",
+                        help="computation route (default fe)")
+    parser.add_argument("--scene", metavar="FILE.toml", help="scene file (default: paper, Table I)")
+    parser.add_argument("--plane", choices=["in", "out"],
+                        help="bending plane, overrides the scene (default in)")
+    if elements:
+        parser.add_argument("--elements", type=int, metavar="NE",
+                            help="mesh size (default: converged to 1e-6 for what is asked)")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``flexsat``."""
+    parser = _Parser(prog="flexsat", description="Dynamic stiffening of rotating flexible beams.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("frequencies", help="lowest frequencies at a spin speed")
+    _common(p)
+    p.add_argument("--model", choices=["natural", "tlam", "foam"], required=True)
+    p.add_argument("--omega", type=float, default=0.0, metavar="W", help="spin speed (rad/s)")
+    p.add_argument("--count", type=int, default=5, metavar="K", help="number of modes")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_cmd_frequencies)
+
+    p = sub.add_parser("critical-speed", help="spin speed where the lowest omega^2 reaches 0")
+    _common(p)
+    p.add_argument("--model", choices=["natural", "tlam", "foam"], default="tlam")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_cmd_critical)
+
+    p = sub.add_parser("campbell", help="frequencies over a range of spin speeds")
+    _common(p)
+    p.add_argument("--model", choices=["natural", "tlam", "foam"], default="foam")
+    p.add_argument("--omega-max", type=float, required=True, metavar="W")
+    p.add_argument("--points", type=int, required=True, metavar="N")
+    p.add_argument("--count", type=int, default=5, metavar="K")
+    p.add_argument("--csv", metavar="FILE", help="write the sweep as CSV")
+    p.add_argument("--plot", metavar="FILE.png", help="write the Campbell diagram")
+    p.set_defaults(run=_cmd_campbell)
+
+    p = sub.add_parser("modes", help="write mode shapes to a VTU file (ParaView)")
+    _common(p)
+    p.add_argument("--model", choices=["natural", "tlam", "foam"], default="foam")
+    p.add_argument("--omega", type=float, default=0.0, metavar="W")
+    p.add_argument("--count", type=int, default=5, metavar="K")
+    p.add_argument("--vtu", required=True, metavar="FILE.vtu")
+    p.set_defaults(run=_cmd_modes)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``flexsat``; returns the exit code (0, or 2 for a refused request)."""
+    try:
+        args = build_parser().parse_args(argv)
+        print(args.run(args))
+    except UsageError as exc:
+        print(str(exc), file=sys.stderr)
+        return EXIT_USAGE
+    except SceneError as exc:
+        print(f"flexsat: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except ValueError as exc:
+        print(f"flexsat: error: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    except OSError as exc:
+        print(f"flexsat: error: cannot write {exc.filename}: {exc.strerror}", file=sys.stderr)
+        return EXIT_USAGE
+    return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,62 @@
+"""The finite-element route behind the CLI: results as JSON-ready payloads."""
+
+from __future__ import annotations
+
+import os
+
+import fem_beam
+
+__all__ = ["frequencies_payload", "critical_speed_payload", "campbell_rows"]
+
+
+def frequencies_payload(beam: fem_beam.Beam, model: str, omega_rad_s: float, count: int,
+                        elements: int | None = None) -> dict:
+    """``flexsat frequencies --method fe --json`` as a dict."""
+    result = fem_beam.frequencies(beam, omega_rad_s, model, count, elements)
+    return {
+        "method": "fe",
+        "model": model,
+        "plane": beam.plane,
+        "omega_rad_s": result.omega_rad_s,
+        "count": result.count,
+        "elements": result.elements,
+        "eigenvalues_rad2_s2": [float(v) for v in result.eigenvalues_rad2_s2],
+        "frequencies_hz": list(result.frequencies_hz),
+        "stable": list(result.stable),
+        "growth_rate_1_s": list(result.growth_rate_1_s),
+    }
+
+
+def critical_speed_payload(beam: fem_beam.Beam, model: str = "tlam",
+                           elements: int | None = None) -> dict:
+    """``flexsat critical-speed --method fe --json`` as a dict (null when stable at any speed)."""
+    return {"critical_speed_rad_s": fem_beam.critical_speed(beam, model, elements),
+            "method": "fe", "model": model, "plane": beam.plane}
+
+
+def campbell_rows(result: fem_beam.CampbellResult) -> tuple[list[str], list[list]]:
+    """CSV header and rows: per mode ω², frequency (empty if unstable), growth (empty if stable)."""
+    count = result.eigenvalues_rad2_s2.shape[1]
+    header = ["omega_rad_s"]
+    for k in range(1, count + 1):
+        header += [f"mode{k}_eigenvalue_rad2_s2", f"mode{k}_frequency_hz",
+                   f"mode{k}_growth_rate_1_s"]
+    rows = []
+    for i, omega in enumerate(result.omega_rad_s):
+        row: list = [float(omega)]
+        for k in range(count):
+            ok = bool(result.stable[i, k])
+            row += [float(result.eigenvalues_rad2_s2[i, k]),
+                    float(result.frequencies_hz[i, k]) if ok else None,
+                    None if ok else float(result.growth_rate_1_s[i, k])]
+        rows.append(row)
+    return header, rows
+
+
+def write_modes(path: str | os.PathLike, beam: fem_beam.Beam, omega_rad_s: float, model: str,
+                count: int, elements: int | None) -> dict:
+    """Write the VTU file and return a summary payload."""
+    if not str(path).endswith(".vtu"):
+        raise ValueError(f"--vtu must name a .vtu file, got {str(path)!r}")
+    written = fem_beam.write_modes_vtu(path, beam, omega_rad_s, model, count, elements)
+    return {"vtu": str(written), "model": model, "omega_rad_s": omega_rad_s, "count": count}

@@ -1,0 +1,49 @@
+"""Figures, drawn without pyplot so that nothing global (backend, rcParams) is touched."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .output import atomic_path
+
+__all__ = ["save_figure", "campbell_figure"]
+
+
+def save_figure(figure: Figure, path: str | os.PathLike) -> None:
+    """Render a figure to PNG atomically."""
+    FigureCanvasAgg(figure)
+    with atomic_path(path) as tmp:
+        figure.savefig(tmp, format="png", dpi=120)
+
+
+def campbell_figure(omega_rad_s: np.ndarray, curves: dict[str, np.ndarray],
+                    title: str) -> Figure:
+    """Campbell diagram: frequency (Hz) against spin speed, one line per mode and curve set.
+
+    ``curves`` maps a label to ω² values of shape (P, count); divergent stretches (ω² < 0)
+    are drawn dotted at the divergence rate √(−ω²)/2π so they are not mistaken for modes.
+    """
+    figure = Figure(figsize=(7, 4.5))
+    axes = figure.add_subplot()
+    styles = ["-", "--", "-.", ":"]
+    for (label, values), style in zip(curves.items(), styles, strict=False):
+        for k in range(values.shape[1]):
+            lam = values[:, k]
+            freq = np.where(lam >= 0, np.sqrt(np.abs(lam)) / (2 * np.pi), np.nan)
+            growth = np.where(lam < 0, np.sqrt(np.abs(lam)) / (2 * np.pi), np.nan)
+            color = f"C{k}"
+            axes.plot(omega_rad_s, freq, style, color=color,
+                      label=f"{label} mode {k + 1}" if k == 0 or len(curves) == 1 else None)
+            if np.any(lam < 0):
+                axes.plot(omega_rad_s, growth, ":", color=color, alpha=0.7,
+                          label=f"{label} mode {k + 1} divergence rate / 2π")
+    axes.set_xlabel("spin speed Ω (rad/s)")
+    axes.set_ylabel("frequency (Hz)")
+    axes.set_title(title)
+    axes.grid(True, alpha=0.3)
+    axes.legend(fontsize=7)
+    return figure

@@ -1,0 +1,29 @@
+"""Finite-element route: a rotating clamped-free Euler–Bernoulli beam on scikit-fem.
+
+Cubic Hermite elements (``ElementLineHermite`` on ``MeshLine``) with bending stiffness, mass,
+centrifugal geometric stiffness from n(x) (hub radius and tip mass included) and, in the plane
+of rotation, spin softening. Three models: ``natural`` (no spin terms), ``tlam`` (softening
+only) and ``foam`` (stiffening and softening).
+
+Examples
+--------
+>>> from fem_beam import PAPER_BEAM, frequencies
+>>> result = frequencies(PAPER_BEAM, omega_rad_s=1.0, model="foam", count=2)
+>>> [round(f, 4) for f in result.frequencies_hz]
+[0.314, 1.9207]
+"""
+
+from .campbell import CampbellResult
+from .meshing import MeshChoice, cantilever_beta_l, choose_elements
+from .modal import FrequencyResult
+from .models import MODELS, Model
+from .operators import BeamOperators, assemble
+from .solve import campbell, critical_speed, frequencies, tip_deflection, write_modes_vtu
+from .structure import PAPER_BEAM, PLANES, Beam, Plane
+
+__all__ = [
+    "Beam", "PAPER_BEAM", "Plane", "PLANES", "Model", "MODELS",
+    "BeamOperators", "assemble", "FrequencyResult", "CampbellResult", "MeshChoice",
+    "frequencies", "campbell", "critical_speed", "tip_deflection", "write_modes_vtu",
+    "choose_elements", "cantilever_beta_l",
+]

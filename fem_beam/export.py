@@ -1,0 +1,71 @@
+"""Mode shapes and deflected shapes as VTU files (meshio) that ParaView opens."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from pathlib import Path
+
+import meshio
+import numpy as np
+
+__all__ = ["write_shapes_vtu", "read_shapes_vtu"]
+
+
+def write_shapes_vtu(path: str | os.PathLike, node_x_m: np.ndarray, hub_radius_m: float,
+                     plane: str, shapes: dict[str, np.ndarray]) -> Path:
+    """Write the beam as a polyline with one displacement point field per shape.
+
+    Points lie on the x axis at their distance from the spin axis (r0 + x); each field is a
+    displacement vector along y (in-plane bending) or z (out of plane), so ParaView's
+    "Warp By Vector" shows the shape. The file is written next to its destination and moved
+    into place, so a failed write leaves no partial file.
+
+    Parameters
+    ----------
+    path : path-like
+        Destination ``.vtu`` file.
+    node_x_m : ndarray
+        Node positions from the root (m), shape (N,).
+    hub_radius_m : float
+        Root's distance from the spin axis (m).
+    plane : {"in", "out"}
+        Bending plane, which sets the displacement direction.
+    shapes : dict of str to ndarray
+        Name → nodal transverse displacement (m), each shape (N,).
+
+    Returns
+    -------
+    Path
+        The written file.
+    """
+    path = Path(path)
+    n = node_x_m.size
+    points = np.zeros((n, 3))
+    points[:, 0] = hub_radius_m + node_x_m
+    cells = [("line", np.column_stack([np.arange(n - 1), np.arange(1, n)]))]
+    axis = 1 if plane == "in" else 2
+    point_data = {}
+    for name, values in shapes.items():
+        vector = np.zeros((n, 3))
+        vector[:, axis] = values
+        point_data[name] = vector
+    mesh = meshio.Mesh(points, cells, point_data=point_data)
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise ValueError(f"output folder {str(directory)!r} does not exist")
+    fd, tmp = tempfile.mkstemp(suffix=".vtu", dir=directory)
+    os.close(fd)
+    try:
+        meshio.write(tmp, mesh, file_format="vtu")
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+    return path
+
+
+def read_shapes_vtu(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Read back point positions (N, 3) and the displacement fields written above."""
+    mesh = meshio.read(path)
+    return mesh.points, dict(mesh.point_data)

@@ -1,0 +1,110 @@
+"""Choosing the mesh from what is asked: the count-th mode, the spin, the tolerance.
+
+Cubic Hermite eigenvalues converge as h⁴. On the cantilever at rest the measured relative
+eigenvalue error is ``(β_k h)⁴ / 720`` (``mesh_study`` measures it; a test re-measures it), so
+the relative frequency error is half that. The a-priori mesh uses that constant; a posteriori
+the choice is checked by Richardson extrapolation against the mesh with half the elements,
+which also covers what the constant does not know (spin, tip mass), and refined if needed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .modal import lowest_modes
+from .models import spin_terms
+from .operators import assemble
+from .structure import Beam
+
+__all__ = ["MeshChoice", "choose_elements", "cantilever_beta_l", "HERMITE_ERROR_CONSTANT",
+           "DEFAULT_TOLERANCE"]
+
+HERMITE_ERROR_CONSTANT = 1.0 / 720.0
+"""Relative eigenvalue error of the clamped-free Hermite beam divided by (β h)⁴."""
+
+DEFAULT_TOLERANCE = 1e-6
+"""Target relative frequency error against the mesh-converged value."""
+
+_MIN_ELEMENTS = 8
+_SAFETY = 4.0
+
+
+def cantilever_beta_l(count: int) -> np.ndarray:
+    """Clamped-free roots β_k L of cos β cosh β = −1, k = 1 … count (Newton on a stable form).
+
+    Written as cos β + 1/cosh β = 0, which never overflows; started from (2k − 1)π/2.
+
+    Examples
+    --------
+    >>> [round(b, 4) for b in cantilever_beta_l(3)]
+    [1.8751, 4.6941, 7.8548]
+    """
+    roots = []
+    for k in range(1, count + 1):
+        beta = (2 * k - 1) * math.pi / 2
+        for _ in range(60):
+            sech = 1.0 / math.cosh(beta) if beta < 700 else 0.0
+            f = math.cos(beta) + sech
+            df = -math.sin(beta) - sech * math.tanh(beta)
+            step = f / df
+            beta -= step
+            if abs(step) < 1e-15 * beta:
+                break
+        roots.append(beta)
+    return np.array(roots)
+
+
+@dataclass(frozen=True)
+class MeshChoice:
+    """The chosen mesh and the estimated relative frequency error of its highest mode."""
+
+    elements: int
+    estimated_error: float
+
+
+def _even(n: float) -> int:
+    return max(_MIN_ELEMENTS, 2 * math.ceil(n / 2))
+
+
+def choose_elements(beam: Beam, model: str, omega_rad_s: float, count: int,
+                    tolerance: float = DEFAULT_TOLERANCE) -> MeshChoice:
+    """Smallest practical mesh whose ``count`` lowest frequencies are within ``tolerance``.
+
+    Parameters
+    ----------
+    beam : Beam
+        The structure.
+    model : str
+        ``natural``, ``tlam`` or ``foam``.
+    omega_rad_s : float
+        Spin speed (rad/s).
+    count : int
+        Highest mode that must be converged.
+    tolerance : float
+        Relative frequency error allowed against the mesh-converged value.
+
+    Returns
+    -------
+    MeshChoice
+        Elements and the Richardson estimate of the worst relative frequency error.
+    """
+    if not 0 < tolerance < 1:
+        raise ValueError(f"tolerance must be in (0, 1), got {tolerance!r}")
+    beta_l = cantilever_beta_l(count)[-1]
+    # frequency error = half the eigenvalue error; keep a safety factor below the target.
+    h_beta = (2 * tolerance / _SAFETY / HERMITE_ERROR_CONSTANT) ** 0.25
+    elements = _even(beta_l / h_beta)
+    geometric, softening = spin_terms(model, beam.plane, omega_rad_s)
+    scale = beam.frequency_scale_rad2_s2
+    for _ in range(8):
+        fine, _ = lowest_modes(assemble(beam, elements), geometric, softening, count)
+        coarse, _ = lowest_modes(assemble(beam, elements // 2), geometric, softening, count)
+        # h⁴: the error of the finer mesh is (coarse − fine)/15; relative in ω is half of it.
+        error = float(np.max(np.abs(coarse - fine) / 15 / np.maximum(np.abs(fine), scale)) / 2)
+        if error <= tolerance / 2:
+            return MeshChoice(elements, error)
+        elements = _even(elements * 1.2 * (error / (tolerance / _SAFETY)) ** 0.25)
+    return MeshChoice(elements, error)
