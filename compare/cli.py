@@ -65,8 +65,9 @@ def _cmd_campbell(args: argparse.Namespace) -> str:
                                args.elements)
     header, rows = fe_commands.campbell_rows(result)
     if args.plot:
-        figure = plots.campbell_figure(result.omega_rad_s, {args.model: result.eigenvalues_rad2_s2},
-                                       f"Campbell diagram, FE {args.model}, plane {beam.plane}")
+        figure = plots.campbell_figure(
+            result.omega_rad_s, {args.model: result.eigenvalues_rad2_s2},
+            f"Campbell diagram, FE {args.model}, plane {beam.plane}")
         plots.save_figure(figure, args.plot)
     if args.csv:
         write_csv(args.csv, header, rows)
@@ -92,7 +93,8 @@ def _cmd_modes(args: argparse.Namespace) -> str:
 def _common(parser: argparse.ArgumentParser, elements: bool = True) -> None:
     parser.add_argument("--method", choices=["fe"], default="fe",
                         help="computation route (default fe)")
-    parser.add_argument("--scene", metavar="FILE.toml", help="scene file (default: paper, Table I)")
+    parser.add_argument("--scene", metavar="FILE.toml",
+                        help="scene file (default: the paper's Table I)")
     parser.add_argument("--plane", choices=["in", "out"],
                         help="bending plane, overrides the scene (default in)")
     if elements:

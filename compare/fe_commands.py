@@ -35,7 +35,7 @@ def critical_speed_payload(beam: fem_beam.Beam, model: str = "tlam",
 
 
 def campbell_rows(result: fem_beam.CampbellResult) -> tuple[list[str], list[list]]:
-    """CSV header and rows: per mode ω², frequency (empty if unstable), growth (empty if stable)."""
+    """CSV header and rows: per mode ω², frequency (empty if unstable), growth (empty if not)."""
     count = result.eigenvalues_rad2_s2.shape[1]
     header = ["omega_rad_s"]
     for k in range(1, count + 1):

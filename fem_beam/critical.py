@@ -15,7 +15,8 @@ __all__ = ["critical_speed_on"]
 _SEARCH_DECADES = 12
 
 
-def critical_speed_on(ops: BeamOperators, model: str = "tlam", rtol: float = 1e-12) -> float | None:
+def critical_speed_on(ops: BeamOperators, model: str = "tlam",
+                      rtol: float = 1e-12) -> float | None:
     """Smallest Ω > 0 with λ₁(Ω) = 0, or None if the model never loses stability.
 
     λ₁ is concave in s = Ω² (the lowest eigenvalue of a pencil affine in s), so it has at most

@@ -81,7 +81,8 @@ def result_from_eigenvalues(eigenvalues, **fields) -> FrequencyResult:
     stable = tuple(bool(lam >= 0.0) for lam in eigenvalues)
     freqs = tuple(math.sqrt(lam) / (2 * math.pi) if ok else None
                   for lam, ok in zip(eigenvalues, stable, strict=True))
-    growth = tuple(None if ok else math.sqrt(-lam) for lam, ok in zip(eigenvalues, stable, strict=True))
+    growth = tuple(None if ok else math.sqrt(-lam)
+                   for lam, ok in zip(eigenvalues, stable, strict=True))
     return FrequencyResult(eigenvalues_rad2_s2=eigenvalues, frequencies_hz=freqs, stable=stable,
                            growth_rate_1_s=growth, **fields)
 

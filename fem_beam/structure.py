@@ -96,7 +96,8 @@ class Beam:
             Distance from the root (m), 0 <= x <= L.
         """
         r0, length = self.hub_radius, self.length
-        distributed = self.mass_per_length * (r0 * (length - x) + 0.5 * (length - x) * (length + x))
+        outboard = length - x
+        distributed = self.mass_per_length * (r0 * outboard + 0.5 * outboard * (length + x))
         return distributed + self.tip_mass * (r0 + length)
 
 
