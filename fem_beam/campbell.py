@@ -75,9 +75,11 @@ class _Reduced:
 
     def __init__(self, ops: BeamOperators, vectors: np.ndarray) -> None:
         ym = ops.value_rows @ vectors
-        # orthonormalize in the mass inner product, dropping directions the speeds share.
+        # orthonormalize in the mass inner product, dropping directions the speeds share: a
+        # direction below √ε of the largest is a difference of near-equal vectors, mostly
+        # round-off noise whose large bending energy would pollute the small eigenvalues.
         _, sv, vt = la.svd(ym, full_matrices=False)
-        keep = sv > 1e-10 * sv[0]
+        keep = sv > 1e-8 * sv[0]
         basis = vectors @ (vt[keep].T / sv[keep])
         yk = ops.curvature_rows @ basis
         yg = ops.slope_rows @ basis

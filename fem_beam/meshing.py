@@ -39,7 +39,7 @@ def cantilever_beta_l(count: int) -> np.ndarray:
 
     Examples
     --------
-    >>> [round(b, 4) for b in cantilever_beta_l(3)]
+    >>> cantilever_beta_l(3).round(4).tolist()
     [1.8751, 4.6941, 7.8548]
     """
     roots = []

@@ -103,7 +103,7 @@ def _reference_shapes(order: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, n
     Returns quadrature weights (nq,) and values, first and second derivatives (4, nq).
     """
     ref = Basis(MeshLine(np.array([0.0, 1.0])), ElementLineHermite(), intorder=order)
-    values = np.array([ref.basis[i][0].value[0] for i in range(4)])
+    values = np.array([np.asarray(ref.basis[i][0])[0] for i in range(4)])
     slopes = np.array([ref.basis[i][0].grad[0, 0] for i in range(4)])
     curvatures = np.array([ref.basis[i][0].hess[0, 0, 0] for i in range(4)])
     return ref.dx[0], values, slopes, curvatures
@@ -147,7 +147,7 @@ def assemble(beam: Beam, elements: int) -> BeamOperators:
     elements = int(elements)
     nodes = np.linspace(0.0, beam.length, elements + 1)
     basis = Basis(MeshLine(nodes), ElementLineHermite(), intorder=QUADRATURE_ORDER)
-    x_q = basis.global_coordinates().value[0]
+    x_q = np.asarray(basis.global_coordinates())[0]
     n_q = beam.axial_force(x_q)
     ei, rho_a = beam.bending_stiffness, beam.mass_per_length
     ndofs = basis.N

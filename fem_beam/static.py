@@ -34,4 +34,11 @@ def tip_load_deflection(ops: BeamOperators, omega_rad_s: float, model: str,
     stiffness = ops.bending + geometric * ops.centrifugal - softening * ops.mass
     force = np.zeros(ops.free_dofs.size)
     force[-2] = tip_force_n  # the free DOFs end with the tip's (u, u_x)
-    return ops.expand(spla.spsolve(stiffness.tocsc(), force))
+    lu = spla.splu(stiffness.tocsc())
+    apply_k = ops.stiffness_form(geometric, softening)
+    deflection = lu.solve(force)
+    # iterative refinement with the factored residual: the assembled matrix alone loses
+    # digits like NE⁴ (see fem_beam.operators)
+    for _ in range(3):
+        deflection += lu.solve(force - apply_k(deflection))
+    return ops.expand(deflection)

@@ -1,0 +1,89 @@
+"""The CLI contract of the FE route: JSON keys, CSV, PNG, VTU."""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+
+import numpy as np
+import pytest
+
+from compare.cli import main
+from fem_beam import PAPER_BEAM, campbell, frequencies
+
+KEYS = {"method", "model", "plane", "omega_rad_s", "count", "elements", "eigenvalues_rad2_s2",
+        "frequencies_hz", "stable", "growth_rate_1_s"}
+
+
+def run_json(capsys, argv):
+    assert main(argv) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_frequencies_json_contract(capsys):
+    out = run_json(capsys, ["frequencies", "--method", "fe", "--model", "foam", "--omega", "1",
+                            "--json"])
+    assert set(out) == KEYS
+    assert out["count"] == 5 and out["plane"] == "in" and out["method"] == "fe"
+    direct = frequencies(PAPER_BEAM, 1.0, "foam", 5, elements=out["elements"])
+    assert out["frequencies_hz"] == list(direct.frequencies_hz)
+    assert out["growth_rate_1_s"] == [None] * 5
+
+
+def test_frequencies_json_unstable(capsys):
+    out = run_json(capsys, ["frequencies", "--model", "tlam", "--omega", "3", "--count", "2",
+                            "--elements", "60", "--json"])
+    assert out["stable"] == [False, True]
+    assert out["frequencies_hz"][0] is None
+    assert out["growth_rate_1_s"][0] == pytest.approx(math.sqrt(-out["eigenvalues_rad2_s2"][0]))
+
+
+def test_frequencies_plane_override_and_scene(tmp_path, capsys):
+    scene = tmp_path / "s.toml"
+    scene.write_text("[beam]\nlength = 10.0\narea = 7.3025e-5\nsecond_moment = 8.0265e-9\n"
+                     "density = 2653.8\nyoungs_modulus = 6.9268e10\nhub_radius = 1.0\n"
+                     "plane = 'in'\n")
+    inside = run_json(capsys, ["frequencies", "--model", "foam", "--omega", "2", "--scene",
+                               str(scene), "--elements", "60", "--json"])
+    outside = run_json(capsys, ["frequencies", "--model", "foam", "--omega", "2", "--scene",
+                                str(scene), "--elements", "60", "--plane", "out", "--json"])
+    assert outside["plane"] == "out"
+    np.testing.assert_allclose(np.array(outside["eigenvalues_rad2_s2"]) - 4.0,
+                               inside["eigenvalues_rad2_s2"], rtol=1e-10)
+
+
+def test_readable_table(capsys):
+    assert main(["frequencies", "--model", "tlam", "--omega", "3", "--count", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "UNSTABLE" in out and "growth rate" in out
+
+
+def test_critical_speed_json(capsys):
+    out = run_json(capsys, ["critical-speed", "--method", "fe", "--json"])
+    assert out["critical_speed_rad_s"] == pytest.approx(1.8832, abs=1e-4)
+    out = run_json(capsys, ["critical-speed", "--model", "foam", "--json"])
+    assert out["critical_speed_rad_s"] is None
+
+
+def test_campbell_csv_and_plot(tmp_path, capsys):
+    csv_path, png = tmp_path / "c.csv", tmp_path / "c.png"
+    assert main(["campbell", "--method", "fe", "--model", "tlam", "--omega-max", "20",
+                 "--points", "41", "--elements", "60", "--csv", str(csv_path),
+                 "--plot", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rows = list(csv.DictReader(csv_path.open()))
+    assert len(rows) == 41
+    sweep = campbell(PAPER_BEAM, "tlam", 20.0, 41, 5, elements=60)
+    for row, values in zip(rows, sweep.eigenvalues_rad2_s2, strict=True):
+        assert float(row["mode1_eigenvalue_rad2_s2"]) == pytest.approx(values[0], rel=1e-9)
+        stable = values[0] >= 0
+        assert (row["mode1_frequency_hz"] == "") == (not stable)
+        assert (row["mode1_growth_rate_1_s"] == "") == stable
+    assert "nan" not in csv_path.read_text().lower()
+
+
+def test_modes_vtu(tmp_path, capsys):
+    path = tmp_path / "m.vtu"
+    assert main(["modes", "--method", "fe", "--omega", "1", "--vtu", str(path)]) == 0
+    assert path.exists() and "wrote 5 foam mode shapes" in capsys.readouterr().out
