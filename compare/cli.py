@@ -11,7 +11,7 @@ import sys
 from collections.abc import Sequence
 
 from . import fe_commands, plots
-from .output import frequency_table, to_json, write_csv
+from .output import atomic_path, frequency_table, to_json, write_csv
 from .scene import PAPER_SCENE, Scene, SceneError, fe_beam, load_scene
 
 __all__ = ["main", "build_parser"]
@@ -90,6 +90,17 @@ def _cmd_modes(args: argparse.Namespace) -> str:
            f"{payload['vtu']}"
 
 
+def _cmd_bench(args: argparse.Namespace) -> str:
+    from . import fe_bench
+
+    text = fe_bench.bench_markdown(fe_beam(_scene(args), args.plane))
+    if args.out:
+        with atomic_path(args.out) as tmp:
+            tmp.write_text(text + "\n")
+        return f"wrote {args.out}"
+    return text
+
+
 def _common(parser: argparse.ArgumentParser, elements: bool = True) -> None:
     parser.add_argument("--method", choices=["fe"], default="fe",
                         help="computation route (default fe)")
@@ -138,6 +149,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--count", type=int, default=5, metavar="K")
     p.add_argument("--vtu", required=True, metavar="FILE.vtu")
     p.set_defaults(run=_cmd_modes)
+
+    p = sub.add_parser("bench", help="measured speed and accuracy tables (FE)")
+    _common(p, elements=False)
+    p.add_argument("--out", metavar="FILE.md", help="write the tables to a file")
+    p.set_defaults(run=_cmd_bench)
     return parser
 
 

@@ -1,0 +1,121 @@
+"""FE benchmarks: accuracy and time of the eigen-solve on fine meshes, and of Campbell sweeps.
+
+Each table carries its baseline, measured in the same run: the plain shift-invert solve for
+the fine-mesh study, one-by-one full solves for the Campbell sweep.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+import fem_beam
+from fem_beam.modal import frequencies_on
+
+__all__ = ["FineMeshRow", "CampbellTiming", "fine_mesh_study", "campbell_timing"]
+
+
+def _best_time(run: Callable[[], object], repeat: int) -> tuple[float, object]:
+    best, value = np.inf, None
+    for _ in range(repeat):
+        start = time.perf_counter()
+        value = run()
+        best = min(best, time.perf_counter() - start)
+    return best, value
+
+
+@dataclass(frozen=True)
+class FineMeshRow:
+    """Worst relative error of the five lowest natural frequencies vs the analytic values."""
+
+    elements: int
+    refined_error: float
+    refined_s: float
+    shift_invert_error: float
+    shift_invert_s: float
+
+
+def fine_mesh_study(beam: fem_beam.Beam, meshes: tuple[int, ...] = (100, 400, 1000, 2000, 4000),
+                    count: int = 5, repeat: int = 3) -> list[FineMeshRow]:
+    """Refined vs plain shift-invert natural frequencies against (β_k L)⁴ EI/(ρA L⁴)."""
+    exact = np.sqrt(fem_beam.cantilever_beta_l(count) ** 4 * beam.frequency_scale_rad2_s2)
+    rows = []
+    for ne in meshes:
+        ops = fem_beam.assemble(beam, ne)
+        errors, times = [], []
+        for refine in (True, False):
+            seconds, result = _best_time(
+                lambda ops=ops, refine=refine: frequencies_on(ops, 0.0, "natural", count, refine),
+                repeat)
+            errors.append(float(np.max(np.abs(np.sqrt(result.eigenvalues_rad2_s2) / exact - 1))))
+            times.append(seconds)
+        rows.append(FineMeshRow(ne, errors[0], times[0], errors[1], times[1]))
+    return rows
+
+
+@dataclass(frozen=True)
+class CampbellTiming:
+    """Reduced-basis sweep against one full solve per speed, same mesh and speeds."""
+
+    model: str
+    elements: int
+    points: int
+    reduced_s: float
+    one_by_one_s: float
+    one_by_one_plain_s: float
+    max_relative_difference: float
+    reduction_error: float
+    basis_speeds: int
+
+    @property
+    def speedup(self) -> float:
+        """one-by-one time / reduced time."""
+        return self.one_by_one_s / self.reduced_s
+
+
+def campbell_timing(beam: fem_beam.Beam, model: str, omega_max_rad_s: float = 20.0,
+                    points: int = 200, elements: int = 100, count: int = 5,
+                    repeat: int = 3) -> CampbellTiming:
+    """Time a Campbell sweep both ways and measure how far apart the two answers are."""
+    ops = fem_beam.assemble(beam, elements)
+    reduced_s, sweep = _best_time(
+        lambda: fem_beam.campbell(beam, model, omega_max_rad_s, points, count, elements), repeat)
+    speeds = np.linspace(0.0, omega_max_rad_s, points)
+    one_s, full = _best_time(
+        lambda: np.array([frequencies_on(ops, w, model, count).eigenvalues_rad2_s2
+                          for w in speeds]), 1)
+    plain_s, _ = _best_time(
+        lambda: [frequencies_on(ops, w, model, count, refine=False) for w in speeds], 1)
+    scale = np.maximum(np.abs(full), beam.frequency_scale_rad2_s2)
+    difference = float(np.max(np.abs(sweep.eigenvalues_rad2_s2 - full) / scale))
+    return CampbellTiming(model, elements, points, reduced_s, one_s, plain_s, difference,
+                          sweep.reduction_error, len(sweep.basis_speeds_rad_s))
+
+
+def bench_markdown(beam: fem_beam.Beam) -> str:
+    """Both FE benchmarks as Markdown tables."""
+    lines = ["## Fine meshes: five lowest natural frequencies vs analytic", "",
+             "| NE | refined error | refined (ms) | shift-invert error | shift-invert (ms) |",
+             "|---:|---:|---:|---:|---:|"]
+    for row in fine_mesh_study(beam):
+        lines.append(f"| {row.elements} | {row.refined_error:.2e} | {row.refined_s * 1e3:.1f} "
+                     f"| {row.shift_invert_error:.2e} | {row.shift_invert_s * 1e3:.1f} |")
+    lines += ["", "## Campbell sweep: reduced basis vs one full solve per speed", "",
+              "One by one: refined solves (the same accuracy) and plain shift-invert solves.",
+              "",
+              "| model | NE | speeds | reduced (ms) | one by one (ms) | speed-up "
+              "| one by one, plain (ms) | speed-up | max difference | checked error "
+              "| basis speeds |",
+              "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for model in ("foam", "tlam"):
+        t = campbell_timing(beam, model)
+        lines.append(f"| {t.model} | {t.elements} | {t.points} | {t.reduced_s * 1e3:.1f} | "
+                     f"{t.one_by_one_s * 1e3:.0f} | {t.speedup:.0f}x | "
+                     f"{t.one_by_one_plain_s * 1e3:.0f} | "
+                     f"{t.one_by_one_plain_s / t.reduced_s:.0f}x | "
+                     f"{t.max_relative_difference:.1e} | {t.reduction_error:.1e} | "
+                     f"{t.basis_speeds} |")
+    return "\n".join(lines)

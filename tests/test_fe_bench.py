@@ -1,0 +1,19 @@
+"""The FE benchmark tables compute what their headers say (timings themselves are not tested)."""
+
+from __future__ import annotations
+
+from compare.fe_bench import campbell_timing, fine_mesh_study
+from fem_beam import PAPER_BEAM
+
+
+def test_fine_mesh_study_rows():
+    coarse, fine = fine_mesh_study(PAPER_BEAM, meshes=(20, 2000), repeat=1)
+    # at NE = 20 discretization dominates and both solvers agree; at 2000 only refinement holds
+    assert abs(coarse.refined_error - coarse.shift_invert_error) < 1e-9
+    assert fine.refined_error < 1e-10 < 1e-6 < fine.shift_invert_error
+
+
+def test_campbell_timing_measures_the_difference():
+    t = campbell_timing(PAPER_BEAM, "foam", points=20, elements=40, repeat=1)
+    assert t.max_relative_difference < 1e-9 and t.reduction_error < 1e-9
+    assert t.speedup == t.one_by_one_s / t.reduced_s
