@@ -1,0 +1,365 @@
+"""Vibration frequencies at constant spin: natural, TLAM and FOAM (DESIGN §5).
+
+The linear system ``M ẍ + G ẋ + K x = 0`` of ``amm.linearization`` is solved for each mode's
+``ω²`` (rad²/s²), the eigenvalue of ``(K − ω² M) φ = 0`` when ``G = 0``. The prescribed-hub
+simplified case is the paper's Table II setting, ``(K2 + Ω²(D − M2)) φ = ω² M2 φ``.
+
+With ``G ≠ 0`` (full in-plane model: Coriolis coupling ``2ΩR`` of axial and transverse
+motion) the problem is solved in first-order form for the exponents ``s`` of ``x = φ e^{st}``,
+and each pair ``±s`` is reported as one mode with ``ω² = −s²``: an oscillation ``s = ±iω``
+gives ``ω² > 0``, a divergence ``s = ±σ`` gives ``ω² = −σ² < 0``. When ``K`` is positive
+definite this is done as the Hermitian problem ``i C z = μ B z``,
+``B = diag(K, M)``, ``C = [[0, K], [−K, −G]]``, whose eigenvalues ``μ = ±ω`` are real by
+construction; otherwise by the general eigen-solver. A complex quadruple ``±a ± ib``
+(flutter, possible only with indefinite ``K``) gives two modes with ``eigenvalues_rad2_s2 =
+Re(−s²)``, not stable, growth rate ``a``.
+
+A mode is stable when ``ω² > 0`` (and, in the gyroscopic case, ``s`` is imaginary); then its
+frequency is ``√ω² / 2π`` Hz and its growth rate None. Otherwise its frequency is None and
+its growth rate is ``√(−ω²)`` (1/s), never NaN.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+import scipy.optimize
+
+from ._arrays import frozen
+from ._checks import check_choice, check_finite, check_flag, check_modes
+from .linearization import (
+    FREQUENCY_MODELS,
+    HUB_CONDITIONS,
+    FrequencyModel,
+    HubCondition,
+    LinearizedSystem,
+    linearize,
+)
+from .matrices import ModalMatrices, modal_matrices
+from .parameters import Satellite
+
+__all__ = [
+    "FrequencyResult",
+    "frequencies",
+    "frequencies_by_mode_count",
+    "frequencies_from_matrices",
+    "tlam_critical_speed",
+]
+
+_IMAGINARY_TOLERANCE = 1e-8
+"""Relative size of ``Re s`` below which a first-order exponent counts as purely imaginary."""
+
+
+@dataclass(frozen=True, eq=False)
+class FrequencyResult:
+    """Elastic vibration modes at constant spin, lowest ``ω²`` first.
+
+    The first seven fields are those of the finite-element route.
+
+    Attributes
+    ----------
+    omega_rad_s : float
+        Spin rate Ω (rad/s) the modes belong to; 0.0 for ``model="natural"``.
+    model : str
+        ``"natural"``, ``"tlam"`` or ``"foam"``.
+    plane : str
+        ``"in"`` or ``"out"`` of the plane of rotation.
+    eigenvalues_rad2_s2 : numpy.ndarray
+        ``ω²`` of each elastic mode (rad²/s²), ascending; negative for a divergence.
+    frequencies_hz : tuple of float or None
+        ``√ω² / 2π`` (Hz) for stable modes, None for unstable ones.
+    stable : tuple of bool
+        Whether each mode is a bounded oscillation.
+    growth_rate_1_s : tuple of float or None
+        Exponential growth rate (1/s) of unstable modes, None for stable ones.
+    modes : int
+        Number n of assumed modes per field.
+    hub : str
+        ``"prescribed"`` or ``"free"``.
+    full : bool
+        Full model (axial and transverse) or simplified (transverse only).
+    rigid_body_modes : int
+        Rigid-body rotation modes (ω = 0) of the free hub, not among the elastic modes.
+    eigenvectors : numpy.ndarray
+        Column j is mode j in the elastic coordinates: ``q2`` (simplified, shape (n, n)) or
+        ``(q1, q2)`` (full, shape (2n, 2n), complex when the problem is gyroscopic).
+    equilibrium_q1 : numpy.ndarray or None
+        Static axial offset ``q1*`` (m) about which the full model was linearized.
+    """
+
+    omega_rad_s: float
+    model: str
+    plane: str
+    eigenvalues_rad2_s2: np.ndarray
+    frequencies_hz: tuple[float | None, ...]
+    stable: tuple[bool, ...]
+    growth_rate_1_s: tuple[float | None, ...]
+    modes: int
+    hub: str
+    full: bool
+    rigid_body_modes: int
+    eigenvectors: np.ndarray
+    equilibrium_q1: np.ndarray | None
+
+    @property
+    def elastic_modes(self) -> int:
+        """Number of elastic modes reported (n simplified, 2n full)."""
+        return len(self.eigenvalues_rad2_s2)
+
+    @property
+    def circular_frequencies_rad_s(self) -> tuple[float | None, ...]:
+        """``√ω²`` (rad/s) for stable modes, None for unstable ones."""
+        return tuple(None if f is None else 2.0 * math.pi * f for f in self.frequencies_hz)
+
+
+def frequencies(
+    satellite: Satellite,
+    model: FrequencyModel,
+    omega_rad_s: float,
+    modes: int = 5,
+    hub: HubCondition = "prescribed",
+    full: bool = False,
+) -> FrequencyResult:
+    """Elastic vibration frequencies at constant spin.
+
+    Parameters
+    ----------
+    satellite : Satellite
+        Physical parameters; ``satellite.plane`` selects in- or out-of-plane bending.
+    model : {"natural", "tlam", "foam"}
+        ``natural``: non-rotating (``omega_rad_s`` is checked but not used);
+        ``tlam``: no foreshortening; ``foam``: with the centrifugal stiffening ``Ω² D``.
+    omega_rad_s : float
+        Spin rate Ω (rad/s), finite.
+    modes : int, optional
+        Number n of assumed modes per field, >= 1 (the paper uses 5).
+    hub : {"prescribed", "free"}, optional
+        Hub rotation prescribed (default, the paper's Table II) or free (τ = 0).
+    full : bool, optional
+        Full model with the axial modes and their gyroscopic coupling, or simplified.
+
+    Returns
+    -------
+    FrequencyResult
+
+    Examples
+    --------
+    >>> from amm.parameters import PAPER_SATELLITE
+    >>> result = frequencies(PAPER_SATELLITE, "tlam", 2.5, modes=5)
+    >>> result.stable[:2], result.frequencies_hz[0], round(result.growth_rate_1_s[0], 4)
+    ((False, True), None, 1.6442)
+    """
+    _check_options(model, omega_rad_s, hub, full)
+    matrices = modal_matrices(satellite, check_modes(modes), axial=full)
+    return frequencies_from_matrices(matrices, model, omega_rad_s, hub=hub, full=full)
+
+
+def frequencies_from_matrices(
+    matrices: ModalMatrices,
+    model: FrequencyModel,
+    omega_rad_s: float,
+    *,
+    hub: HubCondition = "prescribed",
+    full: bool = False,
+) -> FrequencyResult:
+    """As ``frequencies``, from already assembled matrices (a Campbell sweep assembles once).
+
+    Parameters
+    ----------
+    matrices : ModalMatrices
+        From ``modal_matrices`` (with ``axial=True`` when ``full``).
+    model, omega_rad_s, hub, full
+        As in ``frequencies``.
+
+    Returns
+    -------
+    FrequencyResult
+    """
+    _check_options(model, omega_rad_s, hub, full)
+    system = linearize(matrices, model, omega_rad_s, hub=hub, full=full)
+    if system.is_gyroscopic:
+        exponents, vectors = _gyroscopic_modes(system)
+        omega2 = -(exponents**2)
+        growth = exponents.real
+        stable = np.abs(growth) <= _IMAGINARY_TOLERANCE * np.abs(exponents)
+        stable &= omega2.real > 0.0
+        eigenvalues = np.where(stable, exponents.imag**2, omega2.real)
+    else:
+        eigenvalues, vectors = _symmetric_modes(system)
+        stable = eigenvalues > 0.0
+        growth = np.sqrt(np.maximum(-eigenvalues, 0.0))
+    return FrequencyResult(
+        omega_rad_s=system.omega_rad_s,
+        model=model,
+        plane=matrices.satellite.plane,
+        eigenvalues_rad2_s2=frozen(eigenvalues),
+        frequencies_hz=tuple(
+            math.sqrt(float(w2)) / (2.0 * math.pi) if ok else None
+            for w2, ok in zip(eigenvalues, stable, strict=True)
+        ),
+        stable=tuple(bool(ok) for ok in stable),
+        growth_rate_1_s=tuple(
+            None if ok else float(abs(rate)) for ok, rate in zip(stable, growth, strict=True)
+        ),
+        modes=matrices.modes,
+        hub=hub,
+        full=full,
+        rigid_body_modes=system.rigid_body_modes,
+        eigenvectors=frozen(vectors, dtype=vectors.dtype),
+        equilibrium_q1=system.equilibrium_q1,
+    )
+
+
+def frequencies_by_mode_count(
+    satellite: Satellite,
+    model: FrequencyModel,
+    omega_rad_s: float,
+    max_modes: int,
+    hub: HubCondition = "prescribed",
+    full: bool = False,
+) -> tuple[FrequencyResult, ...]:
+    """Results for n = 1 … ``max_modes`` from one assembly (leading sub-blocks).
+
+    Parameters
+    ----------
+    satellite, model, omega_rad_s, hub, full
+        As in ``frequencies``.
+    max_modes : int
+        Largest number of assumed modes N, >= 1.
+
+    Returns
+    -------
+    tuple of FrequencyResult
+        Entry ``n − 1`` is the result with n modes.
+    """
+    _check_options(model, omega_rad_s, hub, full)
+    matrices = modal_matrices(satellite, check_modes(max_modes, "max_modes"), axial=full)
+    return tuple(
+        frequencies_from_matrices(matrices.truncated(n), model, omega_rad_s, hub=hub, full=full)
+        for n in range(1, matrices.modes + 1)
+    )
+
+
+def tlam_critical_speed(satellite: Satellite, modes: int = 5) -> float | None:
+    """Spin rate (rad/s) at which the TLAM stiffness ``K2 − Ω² M2`` stops being positive.
+
+    Found by bracketing and Brent's method on the lowest eigenvalue ``ω₁²(Ω)`` of the
+    prescribed-hub simplified TLAM problem, to a relative tolerance of 1e-13 in Ω. Neither
+    the free hub nor the full model changes it: the hub coupling and the gyroscopic terms do
+    not enter the stiffness. The analytic value is the first natural circular frequency.
+
+    Parameters
+    ----------
+    satellite : Satellite
+        Physical parameters.
+    modes : int, optional
+        Number n of assumed modes, >= 1.
+
+    Returns
+    -------
+    float or None
+        None out of plane, where the TLAM has no spin softening and no critical speed.
+
+    Examples
+    --------
+    >>> from amm.parameters import PAPER_SATELLITE
+    >>> round(tlam_critical_speed(PAPER_SATELLITE), 4)
+    1.8833
+    """
+    matrices = modal_matrices(satellite, check_modes(modes), axial=False)
+    if satellite.plane == "out":
+        return None
+
+    def lowest(omega: float) -> float:
+        stiffness = matrices.K2 - omega**2 * matrices.M2
+        return float(scipy.linalg.eigh(stiffness, matrices.M2, eigvals_only=True)[0])
+
+    upper = 1.0
+    while lowest(upper) > 0.0:
+        upper *= 2.0
+    return float(scipy.optimize.brentq(lowest, 0.0, upper, xtol=1e-300, rtol=1e-13))
+
+
+def _check_options(model: object, omega_rad_s: object, hub: object, full: object) -> None:
+    check_choice(model, "model", FREQUENCY_MODELS)
+    check_finite(omega_rad_s, "omega_rad_s")
+    check_choice(hub, "hub", HUB_CONDITIONS)
+    check_flag(full, "full")
+
+
+def _symmetric_modes(system: LinearizedSystem) -> tuple[np.ndarray, np.ndarray]:
+    """``ω²`` (ascending) and mass-normalised mode shapes of ``(K − ω² M) φ = 0``.
+
+    The dense solver's eigenvalues carry an absolute error of order ``ε ‖K‖``; with ``n``
+    modes ``‖K‖`` grows like ``β_n⁴`` and the lowest ``ω²`` would lose up to ten digits at
+    n = 60. Each eigenvalue is therefore replaced by the Rayleigh quotient of its computed
+    eigenvector, whose error is quadratic in the eigenvector error (full relative accuracy).
+    """
+    stiffness, mass = system.stiffness, system.mass
+    _, vectors = scipy.linalg.eigh(stiffness, mass)
+    quotients = _quadratic_form(vectors, stiffness) / _quadratic_form(vectors, mass)
+    order = np.argsort(quotients, kind="stable")
+    return quotients[order], vectors[:, order]
+
+
+def _quadratic_form(vectors: np.ndarray, matrix: np.ndarray) -> np.ndarray:
+    """``xᴴ A x`` for each column ``x`` of ``vectors``."""
+    return np.einsum("ik,ij,jk->k", vectors.conj(), matrix, vectors)
+
+
+def _polished_exponents(
+    system: LinearizedSystem, exponents: np.ndarray, vectors: np.ndarray
+) -> np.ndarray:
+    """Rayleigh-functional refinement of gyroscopic exponents.
+
+    For each computed pair ``(s, x)`` the root closest to ``s`` of
+    ``(xᴴMx) s² + (xᴴGx) s + xᴴKx = 0`` is taken: this functional is stationary at the
+    eigenvectors of the self-adjoint gyroscopic problem, so, as for the symmetric Rayleigh
+    quotient, its error is quadratic in the eigenvector error.
+    """
+    m = _quadratic_form(vectors, system.mass).real
+    g = _quadratic_form(vectors, system.gyroscopic)
+    k = _quadratic_form(vectors, system.stiffness).real
+    root = np.sqrt(g**2 - 4.0 * m * k + 0j)
+    candidates = np.stack([(-g + root) / (2.0 * m), (-g - root) / (2.0 * m)])
+    closest = np.argmin(np.abs(candidates - exponents), axis=0)
+    polished = candidates[closest, np.arange(len(exponents))]
+    if np.all(exponents.real == 0.0):  # Hermitian route: exponents are exactly imaginary
+        polished = 1j * polished.imag
+    return polished
+
+
+def _gyroscopic_modes(system: LinearizedSystem) -> tuple[np.ndarray, np.ndarray]:
+    """One exponent ``s`` per pair ``±s`` and the ``x`` part of its eigenvector."""
+    mass, gyro, stiffness = system.mass, system.gyroscopic, system.stiffness
+    size = len(mass)
+    zeros = np.zeros_like(mass)
+    try:
+        scipy.linalg.cholesky(stiffness)
+    except np.linalg.LinAlgError:
+        positive = False
+    else:
+        positive = True
+    if positive:
+        b = np.block([[stiffness, zeros], [zeros, mass]])
+        c = np.block([[zeros, stiffness], [-stiffness, -gyro]])
+        mu, z = scipy.linalg.eigh(1j * c, b)
+        keep = np.argsort(mu)[size:]  # μ = ±ω: keep the positive half
+        # s = −iμ pairs with z; its conjugate s = +iμ pairs with z̄ (real problem)
+        vectors = z[:size, keep].conj()
+        exponents = _polished_exponents(system, 1j * mu[keep], vectors)
+        order = np.argsort(exponents.imag, kind="stable")
+        return exponents[order], vectors[:, order]
+    inverse_mass = np.linalg.inv(mass)
+    a = np.block([[zeros, np.eye(size)], [-inverse_mass @ stiffness, -inverse_mass @ gyro]])
+    s, z = scipy.linalg.eig(a)
+    oscillating = np.flatnonzero(s.imag > 0.0)
+    real = np.flatnonzero(s.imag == 0.0)
+    real = real[np.argsort(s[real].real)][len(real) // 2 :]  # ±σ: keep σ >= 0
+    keep = np.concatenate([oscillating, real])
+    exponents = _polished_exponents(system, s[keep], z[:size, keep])
+    order = np.lexsort((exponents.imag, (-(exponents**2)).real))
+    return exponents[order], z[:size, keep[order]]
