@@ -129,7 +129,10 @@ def test_power_and_momentum_balances_hold_pointwise(model, full, plane, data, mo
     power_scale = np.abs(complex_step_gradient(lambda e: eom.energy(e, eta_dot), eta)) @ np.abs(
         eta_dot
     ) + np.abs(complex_step_gradient(lambda v: eom.energy(eta, v), eta_dot)) @ np.abs(eta_ddot)
-    assert abs(power - torque * eta_dot[0]) <= 1e-9 * (power_scale + abs(torque * eta_dot[0]))
+    # + 1e-40 W: the complex step's own truncation, O(h²) = 1e-60 times matrix norms <= 1e9,
+    # which is all that is left when every term vanishes (e.g. η = 0, θ̇ = 0).
+    tolerance = 1e-9 * (power_scale + abs(torque * eta_dot[0])) + 1e-40
+    assert abs(power - torque * eta_dot[0]) <= tolerance
     momentum_rate = along(eom.angular_momentum) / COMPLEX_STEP
     assert abs(momentum_rate - torque) <= 1e-9 * (
         np.abs(eom.mass_matrix(eta)[0]) @ np.abs(eta_ddot) + abs(torque) + 1.0
