@@ -1,0 +1,1 @@
+"""Where fem_beam and amm meet: comparisons, studies, reports and the CLI."""
