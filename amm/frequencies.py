@@ -315,10 +315,12 @@ def _polished_exponents(
 ) -> np.ndarray:
     """Rayleigh-functional refinement of gyroscopic exponents.
 
-    For each computed pair ``(s, x)`` the root closest to ``s`` of
-    ``(xᴴMx) s² + (xᴴGx) s + xᴴKx = 0`` is taken: this functional is stationary at the
-    eigenvectors of the self-adjoint gyroscopic problem, so, as for the symmetric Rayleigh
-    quotient, its error is quadratic in the eigenvector error.
+    For each computed pair ``(s, x)`` with ``s`` imaginary (oscillation) or real
+    (divergence) the root closest to ``s`` of ``(xᴴMx) s² + (xᴴGx) s + xᴴKx = 0`` is taken:
+    this functional is stationary at the eigenvectors of the self-adjoint gyroscopic problem,
+    so, as for the symmetric Rayleigh quotient, its error is quadratic in the eigenvector
+    error. Complex exponents (flutter) are left as computed: there the one-sided functional
+    is not stationary.
     """
     m = _quadratic_form(vectors, system.mass).real
     g = _quadratic_form(vectors, system.gyroscopic)
@@ -327,9 +329,11 @@ def _polished_exponents(
     candidates = np.stack([(-g + root) / (2.0 * m), (-g - root) / (2.0 * m)])
     closest = np.argmin(np.abs(candidates - exponents), axis=0)
     polished = candidates[closest, np.arange(len(exponents))]
-    if np.all(exponents.real == 0.0):  # Hermitian route: exponents are exactly imaginary
-        polished = 1j * polished.imag
-    return polished
+    imaginary = np.abs(exponents.real) <= _IMAGINARY_TOLERANCE * np.abs(exponents)
+    real = exponents.imag == 0.0
+    polished = np.where(imaginary, 1j * polished.imag, polished)
+    polished = np.where(real, polished.real + 0j, polished)
+    return np.where(imaginary | real, polished, exponents)
 
 
 def _gyroscopic_modes(system: LinearizedSystem) -> tuple[np.ndarray, np.ndarray]:

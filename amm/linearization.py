@@ -112,9 +112,8 @@ def linearize(
     check_choice(model, "model", FREQUENCY_MODELS)
     check_choice(hub, "hub", HUB_CONDITIONS)
     full = check_flag(full, "full")
-    omega = 0.0 if model == "natural" else check_finite(omega_rad_s, "omega_rad_s")
-    if model == "natural":
-        check_finite(omega_rad_s, "omega_rad_s")
+    requested = check_finite(omega_rad_s, "omega_rad_s")
+    omega = 0.0 if model == "natural" else requested
     if full and not matrices.has_axial:
         raise ValueError("full=True needs modal matrices assembled with axial=True")
     m = matrices
