@@ -35,7 +35,7 @@ def frequencies_payload(
     satellite : Satellite
         Physical parameters (``satellite.plane`` is reported as ``plane``).
     model : {"natural", "tlam", "foam"}
-        ``natural`` is the non-rotating structure and reports ``omega_rad_s = 0.0``.
+        ``natural`` is the non-rotating structure (the spin is echoed, not used).
     omega_rad_s : float
         Spin rate (rad/s), finite.
     count : int
@@ -77,7 +77,8 @@ def frequencies_payload(
         "method": "amm",
         "model": result.model,
         "plane": result.plane,
-        "omega_rad_s": result.omega_rad_s,
+        # the spin asked for (the FE route does the same); natural modes do not depend on it
+        "omega_rad_s": float(omega_rad_s),
         "count": count,
         "elements": None,
         "modes": result.modes,

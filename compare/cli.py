@@ -10,9 +10,9 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from . import fe_commands, plots
+from . import amm_commands, fe_commands, plots
 from .output import atomic_path, frequency_table, to_json, write_csv
-from .scene import PAPER_SCENE, Scene, SceneError, fe_beam, load_scene
+from .scene import PAPER_SCENE, Scene, SceneError, amm_satellite, fe_beam, load_scene
 
 __all__ = ["main", "build_parser"]
 
@@ -33,28 +33,61 @@ def _scene(args: argparse.Namespace) -> Scene:
 
 
 def _title(payload: dict) -> str:
-    mesh = f"{payload['elements']} elements" if payload.get("elements") else ""
+    if payload["method"] == "fe":
+        detail = f"{payload['elements']} elements"
+    else:
+        detail = (f"{payload['modes']} assumed modes, hub {payload['hub']}, "
+                  f"{'full' if payload['full'] else 'simplified'} model")
     return (f"{payload['method'].upper()} {payload['model']}, plane {payload['plane']}, "
-            f"omega = {payload['omega_rad_s']:g} rad/s  ({mesh})")
+            f"omega = {payload['omega_rad_s']:g} rad/s  ({detail})")
+
+
+def _default(value, fallback):
+    return fallback if value is None else value
+
+
+def _only_for(args: argparse.Namespace, method: str, options: dict[str, object]) -> None:
+    """Refuse options that belong to the other route rather than silently ignoring them."""
+    for flag, value in options.items():
+        given = value is not None and value is not False
+        if given and args.method != method:
+            raise UsageError(f"flexsat: error: {flag} applies to --method {method} only")
 
 
 def _cmd_frequencies(args: argparse.Namespace) -> str:
-    beam = fe_beam(_scene(args), args.plane)
-    payload = fe_commands.frequencies_payload(beam, args.model, args.omega, args.count,
-                                              args.elements)
+    _only_for(args, "amm", {"--modes": args.modes, "--hub": args.hub, "--full": args.full})
+    _only_for(args, "fe", {"--elements": args.elements})
+    if args.method == "fe":
+        payload = fe_commands.frequencies_payload(fe_beam(_scene(args), args.plane), args.model,
+                                                  args.omega, args.count, args.elements)
+    else:
+        payload = amm_commands.frequencies_payload(
+            amm_satellite(_scene(args), args.plane), args.model, args.omega, args.count,
+            modes=_default(args.modes, 5), hub=_default(args.hub, "prescribed"), full=args.full)
     return to_json(payload) if args.json else frequency_table(payload, _title)
 
 
 def _cmd_critical(args: argparse.Namespace) -> str:
-    beam = fe_beam(_scene(args), args.plane)
-    payload = fe_commands.critical_speed_payload(beam, args.model, args.elements)
+    _only_for(args, "amm", {"--modes": args.modes})
+    _only_for(args, "fe", {"--elements": args.elements})
+    if args.method == "fe":
+        beam = fe_beam(_scene(args), args.plane)
+        payload = fe_commands.critical_speed_payload(beam, args.model, args.elements)
+        plane = beam.plane
+    else:
+        if args.model != "tlam":
+            raise UsageError("flexsat: error: --method amm computes the tlam critical speed "
+                             f"only, got --model {args.model}")
+        satellite = amm_satellite(_scene(args), args.plane)
+        payload = amm_commands.critical_speed_payload(satellite, _default(args.modes, 5))
+        plane = satellite.plane
     if args.json:
         return to_json(payload)
     speed = payload["critical_speed_rad_s"]
     if speed is None:
-        return (f"{args.model} (plane {beam.plane}) has no critical speed: "
+        return (f"{args.model} (plane {plane}) has no critical speed: "
                 "the lowest omega^2 stays positive at every spin speed")
-    return f"{args.model} critical speed (plane {beam.plane}): {speed:.12g} rad/s"
+    return f"{args.model} critical speed (plane {plane}, {args.method}): {speed:.12g} rad/s"
 
 
 def _cmd_campbell(args: argparse.Namespace) -> str:
@@ -101,9 +134,11 @@ def _cmd_bench(args: argparse.Namespace) -> str:
     return text
 
 
-def _common(parser: argparse.ArgumentParser, elements: bool = True) -> None:
-    parser.add_argument("--method", choices=["fe"], default="fe",
-                        help="computation route (default fe)")
+def _common(parser: argparse.ArgumentParser, elements: bool = True,
+            methods: tuple[str, ...] = ("fe",)) -> None:
+    parser.add_argument("--method", choices=list(methods), default="fe",
+                        help="computation route: fe (finite elements, default)"
+                        + (" or amm (assumed modes)" if "amm" in methods else ""))
     parser.add_argument("--scene", metavar="FILE.toml",
                         help="scene file (default: the paper's Table I)")
     parser.add_argument("--plane", choices=["in", "out"],
@@ -113,13 +148,24 @@ def _common(parser: argparse.ArgumentParser, elements: bool = True) -> None:
                             help="mesh size (default: converged to 1e-6 for what is asked)")
 
 
+def _amm_options(parser: argparse.ArgumentParser, hub: bool) -> None:
+    parser.add_argument("--modes", type=int, metavar="N",
+                        help="assumed modes per field, amm only (default 5, the paper's n)")
+    if hub:
+        parser.add_argument("--hub", choices=["prescribed", "free"],
+                            help="hub rotation prescribed (default) or free, amm only")
+        parser.add_argument("--full", action="store_true",
+                            help="full model with the axial field, amm only")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``flexsat``."""
     parser = _Parser(prog="flexsat", description="Dynamic stiffening of rotating flexible beams.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
     p = sub.add_parser("frequencies", help="lowest frequencies at a spin speed")
-    _common(p)
+    _common(p, methods=("fe", "amm"))
+    _amm_options(p, hub=True)
     p.add_argument("--model", choices=["natural", "tlam", "foam"], required=True)
     p.add_argument("--omega", type=float, default=0.0, metavar="W", help="spin speed (rad/s)")
     p.add_argument("--count", type=int, default=5, metavar="K", help="number of modes")
@@ -127,7 +173,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(run=_cmd_frequencies)
 
     p = sub.add_parser("critical-speed", help="spin speed where the lowest omega^2 reaches 0")
-    _common(p)
+    _common(p, methods=("fe", "amm"))
+    _amm_options(p, hub=False)
     p.add_argument("--model", choices=["natural", "tlam", "foam"], default="tlam")
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_cmd_critical)

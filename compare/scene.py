@@ -16,9 +16,10 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - Python 3.10
     import tomli as tomllib
 
+import amm
 import fem_beam
 
-__all__ = ["Scene", "PAPER_SCENE", "SceneError", "load_scene", "fe_beam"]
+__all__ = ["Scene", "PAPER_SCENE", "SceneError", "load_scene", "fe_beam", "amm_satellite"]
 
 _BEAM_REQUIRED = ("length", "area", "second_moment", "density", "youngs_modulus", "hub_radius")
 _BEAM_OPTIONAL = ("tip_mass", "plane")
@@ -124,6 +125,16 @@ def load_scene(path: str | Path) -> Scene:
     except ValueError as exc:
         raise SceneError(f"{source}: [beam] {exc}") from None
     return scene
+
+
+def amm_satellite(scene: Scene, plane: str | None = None) -> amm.Satellite:
+    """The assumed-mode satellite of a scene; it needs ``[hub] inertia``."""
+    if scene.hub_inertia is None:
+        raise SceneError("the scene has no [hub] inertia, which --method amm needs "
+                         "(kg·m², > 0)")
+    if plane is not None:
+        scene = replace(scene, plane=plane)
+    return amm.Satellite(**scene.beam_fields(), hub_inertia=scene.hub_inertia)
 
 
 def fe_beam(scene: Scene, plane: str | None = None) -> fem_beam.Beam:
