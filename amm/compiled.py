@@ -190,17 +190,20 @@ def _combine(y, k, weights, stages, h, out):
 
 
 @nb.njit(cache=True)
-def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
+def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system,
+              fixed_step=0.0, max_step=np.inf):
     """Integrate from ``t0`` to ``t_end``; return samples at ``t_out`` (sorted, in range).
 
     ``system`` is the tuple ``(free, axial, kind, p0, p1, cd, j0, V1, V2, M1, M1⁻¹, K1, M2,
     M2⁻¹, K2, D, R)``: hub free (bool), axial treatment, profile kind and its two parameters,
     1.0 for FOAM or 0.0 for TLAM, J_h + J_b, then the modal matrices of DESIGN §3.
 
-    Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations)``: rows of
-    ``y_out`` past ``filled`` are unset because the run stopped at ``t_stop`` with ``status``.
+    Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations, y_stop)``: rows of
+    ``y_out`` past ``filled`` are unset because the run stopped at ``t_stop`` with ``status``;
+    ``y_stop`` is the last accepted state.
     Divergence is checked after every accepted step: |tip2 · q2| > bound, or a non-finite
-    state.
+    state. ``fixed_step > 0`` switches the error control off and takes steps of that size
+    (the last one shortened to land on ``t_end``): used to measure the order of the method.
     """
     free, axial = system[0], system[1]
     n = y0.size
@@ -237,6 +240,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
     else:
         h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
     h = min(100.0 * h0, h1, t_end - t0)
+    if fixed_step > 0.0:
+        h = fixed_step
 
     t = t0
     out_i = 0
@@ -251,6 +256,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
         if steps >= max_steps or h < 1e-14 * max(1.0, abs(t)):
             status = STATUS_STEP
             break
+        h = min(h, max_step)
         if t + h > t_end:
             h = t_end - t
         for s in range(1, _STAGES):
@@ -279,6 +285,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
                 status = STATUS_NONFINITE
                 break
             error = 1e10
+        if fixed_step > 0.0:
+            error = 0.5  # fixed steps (for order studies): every step accepted, h kept
         if error >= 1.0:
             h *= max(0.2, 0.9 * error ** (-1.0 / 8.0))
             rejected += 1
@@ -318,7 +326,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
         for i in range(n):
             y[i] = y_new[i]
             k[0, i] = k[_STAGES, i]
-        h *= factor
+        h = fixed_step if fixed_step > 0.0 else h * factor
         steps += 1
         if not np.all(np.isfinite(y)):
             status = STATUS_NONFINITE
@@ -329,4 +337,4 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, bound, system):
         if abs(tip) > bound:
             status = STATUS_BOUND
             break
-    return y_out, out_i, status, t, steps, rejected, evaluations
+    return y_out, out_i, status, t, steps, rejected, evaluations, y

@@ -12,11 +12,15 @@ Each run is split at the end of the maneuver (t_f or T), where the profile has a
 higher derivative, so that neither integrator steps across it.
 
 The full model's axial modes are hundreds to thousands of rad/s (against 107 rad/s for the
-fifth bending mode), which bounds an explicit step by stability, not accuracy. Two choices:
-``axial="quasi-static"`` (default for ``full=True``) condenses the axial field onto its
+fifth bending mode), which bounds an explicit step by stability, not accuracy. The choice
+made here: ``axial="dynamic"`` (default for ``full=True``) integrates the axial modes with
+the step capped below DOP853's stability limit for the highest one, which stops the error
+control from thrashing there and keeps the accuracy of a tight reference; it costs ~30× the
+simplified model. The alternative ``axial="quasi-static"`` condenses the axial field onto its
 centrifugal stretch ``(K1 − θ̇²M1) q1 = θ̇² V1ᵀ`` (axial inertia, axial rate and the
-Coriolis/θ̈ axial loads neglected), which costs the simplified model's steps; and
-``axial="dynamic"`` integrates the axial modes, the tight reference of the full model.
+Coriolis/θ̈ axial loads neglected) at the simplified model's cost; measured against the
+dynamic reference it is no closer than the simplified model, because what the axial field
+does to the bending comes through the Coriolis coupling that a static condensation drops.
 """
 
 from __future__ import annotations
@@ -35,7 +39,8 @@ from .maneuvers import Maneuver, SpinUp, TorqueSlew
 from .matrices import ModalMatrices, modal_matrices, shape_integral
 from .parameters import Satellite
 
-__all__ = ["Trajectory", "simulate", "DEFAULT_RTOL", "DEFAULT_ATOL", "DIVERGENCE_MULTIPLE",
+__all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
+           "DIVERGENCE_MULTIPLE",
            "AXIAL_TREATMENTS", "METHODS"]
 
 DEFAULT_RTOL = 1e-8
@@ -48,6 +53,17 @@ the 1e-8 m target. atol (m, m/s, rad, rad/s) is 1e-2 rtol: the coordinates are O
 DIVERGENCE_MULTIPLE = 100.0
 """A run is stopped as diverged once the tip deflection exceeds this multiple of L: far beyond
 anything physical (the model assumes small deflection), yet well before overflow."""
+
+DOP853_IMAGINARY_LIMIT = 5.96
+"""|R(iy)| <= 1 for DOP853's stability function up to y ≈ 5.96 (computed from the tableau;
+a test recomputes it)."""
+
+STABILITY_FRACTION = 0.8
+"""Steps are capped at 0.8 · 5.96/ω_max, ω_max the highest elastic frequency integrated. For
+the full model's axial modes (≈ 7200 rad/s at n = 5) this is what bounds the step: without
+the cap the error control thrashes at the stability limit (measured on the τ0 = 300 N·m slew,
+0–15 s, rtol 1e-8: 25657 steps + 6487 rejected, against 21669 steps and none with the cap;
+tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
 DEFAULT_SAMPLES = 1001
 MAX_STEPS = 5_000_000
@@ -172,6 +188,7 @@ class _Model:
     tip1: np.ndarray | None
     s_tip: np.ndarray
     n_state: int
+    max_step_s: float
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
@@ -189,6 +206,7 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
     s_tip = shape_integral(satellite, n, np.array([length]))[0]
     n1 = n if axial == "dynamic" else 0
     n_state = (2 if free else 0) + 2 * n1 + 2 * n
+    omega_max = _highest_frequency(matrices, axial == "dynamic")
     empty_vec, empty_mat = np.zeros(n), np.zeros((n, n))
     v1 = matrices.V1 if matrices.has_axial else empty_vec
     m1 = matrices.M1 if matrices.has_axial else np.eye(n)
@@ -201,7 +219,17 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
               np.ascontiguousarray(matrices.M2), np.linalg.inv(matrices.M2),
               np.ascontiguousarray(matrices.K2), np.ascontiguousarray(matrices.D),
               np.ascontiguousarray(r))
-    return _Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state), system
+    return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
+                   STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max), system)
+
+
+def _highest_frequency(matrices: ModalMatrices, axial: bool) -> float:
+    """Largest natural circular frequency of the integrated elastic modes (rad/s)."""
+    def top(k, m):
+        return float(np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(m, k)).real)))
+
+    highest = top(matrices.K2, matrices.M2)
+    return max(highest, top(matrices.K1, matrices.M1)) if axial else highest
 
 
 def _check(maneuver: object, model: object, t_end_s: object, modes: object, full: object,
@@ -226,9 +254,9 @@ def _check(maneuver: object, model: object, t_end_s: object, modes: object, full
 
 def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
              t_end_s: float = 60.0, modes: int = 5, full: bool = False,
-             axial: str = "quasi-static", method: str = "compiled",
+             axial: str = "dynamic", method: str = "compiled",
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
-             samples: int = DEFAULT_SAMPLES) -> Trajectory:
+             samples: int = DEFAULT_SAMPLES, fixed_step_s: float | None = None) -> Trajectory:
     """Fly a maneuver from rest and return the sampled trajectory.
 
     Parameters
@@ -245,14 +273,19 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         Assumed modes per field, >= 1.
     full : bool
         Include the axial field (see ``axial``); default simplified (paper eq. 30).
-    axial : {"quasi-static", "dynamic"}
-        Treatment of the axial field in the full model.
+    axial : {"dynamic", "quasi-static"}
+        Treatment of the axial field in the full model: integrated (default; steps capped at
+        the explicit stability limit of the axial modes) or condensed onto its centrifugal
+        stretch (cheaper, but measured no closer to the full model than the simplified one).
     method : {"compiled", "scipy"}
         Integrator: compiled DOP853 (default) or scipy's ``solve_ivp`` DOP853 (reference).
     rtol, atol : float
         Integrator tolerances (relative; absolute in m, m/s, rad, rad/s).
     samples : int
         Number of evenly spaced sample times on [0, t_end_s] (dense output), >= 2.
+    fixed_step_s : float, optional
+        Compiled method only: constant steps of this size (s) with the error control off,
+        for order-of-accuracy studies.
 
     Returns
     -------
@@ -261,19 +294,38 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         (``ok``), diverged (tip beyond 100 L, or a non-finite state) or failed (step size).
     """
     _check(maneuver, model, t_end_s, modes, full, axial, method, rtol, atol, samples)
+    if fixed_step_s is not None:
+        if method != "compiled":
+            raise ValueError("fixed_step_s needs method='compiled'")
+        if not check_finite(fixed_step_s, "fixed_step_s") > 0:
+            raise ValueError(f"fixed_step_s must be > 0, got {fixed_step_s!r}")
     treatment = axial if full else "none"
     prepared, system = _prepare(satellite, maneuver, model, modes, treatment)
     t_end = float(t_end_s)
     t_out = np.linspace(0.0, t_end, int(samples))
     bound = DIVERGENCE_MULTIPLE * satellite.length
     runner = _run_compiled if method == "compiled" else _run_scipy
+    if method == "compiled":
+        # load (or compile) the kernel outside the timed part: wall_s is the integration only
+        compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], rtol, atol, 1,
+                           prepared.tip2, bound, system, 0.0, prepared.max_step_s)
     start = time.perf_counter()
-    y_out, filled, status, t_stop, counts, reason = runner(
-        prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, full)
+    y_out, filled, status, t_stop, counts, reason, stop_time = runner(
+        prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model,
+        fixed_step_s or 0.0)
     wall = time.perf_counter() - start
+    times = t_out[:filled] if stop_time is None else np.append(t_out[:filled - 1], stop_time)
     return _trajectory(satellite, prepared, maneuver, model, full, treatment, modes,
-                       t_out[:filled], y_out[:filled], status, reason, t_stop, counts, wall,
-                       method)
+                       times, y_out[:filled], status, reason, t_stop, counts, wall, method)
+
+
+def sweep(satellite: Satellite, maneuvers: list[Maneuver], **options) -> list[Trajectory]:
+    """Fly many maneuvers with the same options (keyword arguments of :func:`simulate`).
+
+    Each case is one compiled call, so the cost per case is that of a single run (measured:
+    64 torque amplitudes, 15.6 ms per case in all against 13.7 ms of integration).
+    """
+    return [simulate(satellite, maneuver, **options) for maneuver in maneuvers]
 
 
 def _segments(maneuver: Maneuver, t_end: float) -> list[tuple[float, float]]:
@@ -293,38 +345,45 @@ def _reason(status: int, t_stop: float, bound: float) -> str | None:
     return None
 
 
-def _run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, full):
+def _run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed):
     y = np.zeros(prepared.n_state)
     rows = []
+    stop_time = None
     steps = rejected = evaluations = 0
     status, t_stop = compiled.STATUS_OK, 0.0
     for index, (a, b) in enumerate(_segments(maneuver, t_end)):
         # a sample on a segment boundary belongs to the first segment
         lo = 0 if index == 0 else np.searchsorted(t_out, a, side="right")
         hi = np.searchsorted(t_out, b, side="right")
-        y_seg, filled, status, t_stop, s, r, e = compiled.integrate(
-            y, a, b, t_out[lo:hi], rtol, atol, MAX_STEPS, prepared.tip2, bound, system)
+        y_seg, filled, status, t_stop, s, r, e, y_stop = compiled.integrate(
+            y, a, b, t_out[lo:hi], rtol, atol, MAX_STEPS, prepared.tip2, bound, system, fixed,
+            prepared.max_step_s)
         steps, rejected, evaluations = steps + s, rejected + r, evaluations + e
         rows.append(y_seg[:filled])
         if status != compiled.STATUS_OK:
+            if np.all(np.isfinite(y_stop)):
+                stop_row = y_stop[None, :]  # where it stopped, so peaks include that state
+                rows.append(stop_row)
+                stop_time = t_stop
             break
         y = _state_at(y_seg, filled, hi - lo, y, a, b, t_out[lo:hi], system, rtol, atol,
-                      prepared, bound)
+                      prepared, bound, fixed)
     y_out = np.vstack(rows) if rows else np.zeros((0, prepared.n_state))
     return (y_out, len(y_out), _STATUS[status], t_stop, (steps, rejected, evaluations),
-            _reason(status, t_stop, bound))
+            _reason(status, t_stop, bound), stop_time)
 
 
-def _state_at(y_seg, filled, wanted, y_start, a, b, t_seg, system, rtol, atol, prepared, bound):
+def _state_at(y_seg, filled, wanted, y_start, a, b, t_seg, system, rtol, atol, prepared, bound,
+              fixed):
     """The state at the segment's end, for the next segment's start."""
     if filled == wanted and t_seg.size and t_seg[-1] == b:
         return y_seg[filled - 1].copy()
     end, *_ = compiled.integrate(y_start, a, b, np.array([b]), rtol, atol, MAX_STEPS,
-                                 prepared.tip2, bound, system)
+                                 prepared.tip2, bound, system, fixed, prepared.max_step_s)
     return end[0].copy()
 
 
-def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, full):
+def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed):
     eom = EquationsOfMotion(prepared.matrices, model=model, full=prepared.axial == "dynamic")
     rhs = _numpy_rhs(eom, prepared, maneuver)
     n2 = prepared.matrices.modes
@@ -342,7 +401,8 @@ def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mode
         hi = np.searchsorted(t_out, b, side="right")
         with np.errstate(all="ignore"):
             sol = solve_ivp(rhs, (a, b), y, method="DOP853", t_eval=t_out[lo:hi], rtol=rtol,
-                            atol=atol, events=beyond, dense_output=True)
+                            atol=atol, events=beyond, dense_output=True,
+                            max_step=prepared.max_step_s)
         evaluations += sol.nfev
         steps += sol.t.size  # t_eval samples; solve_ivp does not report accepted steps
         rows.append(sol.y.T)
@@ -357,10 +417,14 @@ def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mode
             break
         y = sol.sol(b)
         t_stop = b
+    stop_time = None
+    if status == "diverged" and sol.status == 1:
+        rows.append(sol.y_events[0][:1])  # the state where the bound was crossed
+        stop_time = t_stop
     y_out = np.vstack(rows)
     finite = np.all(np.isfinite(y_out), axis=1)
     y_out = y_out[: np.argmin(finite) if not finite.all() else len(y_out)]
-    return y_out, len(y_out), status, t_stop, (steps, 0, evaluations), reason
+    return y_out, len(y_out), status, t_stop, (steps, 0, evaluations), reason, stop_time
 
 
 def _numpy_rhs(eom: EquationsOfMotion, prepared: _Model, maneuver: Maneuver):

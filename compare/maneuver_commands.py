@@ -1,0 +1,78 @@
+"""Maneuvers behind ``flexsat simulate``: summaries, trajectory CSV and response plots."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+from matplotlib.figure import Figure
+
+import amm
+from amm.maneuvers import SpinUp, TorqueSlew
+from amm.simulation import Trajectory, simulate
+
+from .output import write_csv
+from .plots import save_figure
+
+__all__ = ["run", "trajectory_rows", "response_figure", "write_trajectory_csv"]
+
+
+def run(satellite: amm.Satellite, maneuver: SpinUp | TorqueSlew, model: str, t_end_s: float,
+        modes: int = 5, full: bool = False, integrator: str = "compiled",
+        samples: int = 1001) -> Trajectory:
+    """One maneuver with the project's default tolerances."""
+    return simulate(satellite, maneuver, model, t_end_s, modes=modes, full=full,
+                    method=integrator, samples=samples)
+
+
+def trajectory_rows(trajectory: Trajectory) -> tuple[list[str], list[list[float]]]:
+    """CSV header and rows at the dense-output sample times."""
+    columns = {"t_s": trajectory.t_s, "theta_rad": trajectory.theta_rad,
+               "omega_rad_s": trajectory.omega_rad_s,
+               "tip_deflection_m": trajectory.tip_deflection_m}
+    if trajectory.tip_axial_m is not None:
+        columns["tip_axial_m"] = trajectory.tip_axial_m
+    columns["energy_j"] = trajectory.energy_j
+    columns["momentum_kg_m2_s"] = trajectory.momentum_kg_m2_s
+    data = np.column_stack(list(columns.values()))
+    return list(columns), data.tolist()
+
+
+def write_trajectory_csv(path: str | os.PathLike, trajectory: Trajectory) -> None:
+    """Write the trajectory CSV atomically."""
+    header, rows = trajectory_rows(trajectory)
+    write_csv(path, header, rows)
+
+
+def _label(trajectory: Trajectory) -> str:
+    text = trajectory.model.upper()
+    if trajectory.status != "ok":
+        text += f" ({trajectory.status} at {trajectory.t_stop_s:.1f} s)"
+    return text
+
+
+def response_figure(trajectories: list[Trajectory], title: str) -> Figure:
+    """Tip deflection against time (paper Figs. 3–5) and the phase plane θ–θ̇ (Fig. 6)."""
+    figure = Figure(figsize=(11, 4.2))
+    tip_axes, phase_axes = figure.subplots(1, 2)
+    for trajectory, style in zip(trajectories, ["-", "--", ":"], strict=False):
+        tip_axes.plot(trajectory.t_s, trajectory.tip_deflection_m, style, label=_label(trajectory))
+        phase_axes.plot(trajectory.theta_rad, trajectory.omega_rad_s, style,
+                        label=_label(trajectory))
+    tip_axes.set_xlabel("time (s)")
+    tip_axes.set_ylabel("tip deflection v(L) (m)")
+    tip_axes.set_title(title)
+    phase_axes.set_xlabel("hub angle θ (rad)")
+    phase_axes.set_ylabel("hub rate θ̇ (rad/s)")
+    phase_axes.set_title("phase plane of the hub")
+    for axes in (tip_axes, phase_axes):
+        axes.grid(True, alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.tight_layout()
+    return figure
+
+
+def write_response_plot(path: str | os.PathLike, trajectories: list[Trajectory],
+                        title: str) -> None:
+    """Render :func:`response_figure` to PNG atomically."""
+    save_figure(response_figure(trajectories, title), path)

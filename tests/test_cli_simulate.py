@@ -1,0 +1,58 @@
+"""``flexsat simulate``: JSON summary, trajectory CSV, response plot, refusals."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from compare.cli import main
+
+SUMMARY_KEYS = {"status", "t_end_s", "diverged_at_s", "peak_tip_deflection_m",
+                "residual_tip_amplitude_m", "peak_omega_rad_s", "final_omega_rad_s",
+                "energy_drift_rel", "momentum_drift_rel", "steps", "wall_s"}
+
+
+def test_torque_json_summary(capsys):
+    assert main(["simulate", "torque", "--model", "foam", "--tau0", "50", "--t-end", "30",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert SUMMARY_KEYS <= set(out)
+    assert out["status"] == "ok" and out["diverged_at_s"] is None and out["t_end_s"] == 30.0
+    assert out["residual_tip_amplitude_m"] <= out["peak_tip_deflection_m"]
+
+
+def test_diverged_slew_reports_when_and_why(capsys):
+    assert main(["simulate", "slew", "--model", "tlam", "--wf", "2", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "diverged" and out["diverged_at_s"] == out["t_end_s"] < 60.0
+    assert "tip deflection exceeded" in out["stop_reason"]
+
+
+def test_csv_and_plot(tmp_path, capsys):
+    path, png = tmp_path / "t.csv", tmp_path / "t.png"
+    assert main(["simulate", "torque", "--model", "tlam", "--full", "--t-end", "5",
+                 "--csv", str(path), "--plot", str(png)]) == 0
+    rows = list(csv.DictReader(path.open()))
+    assert list(rows[0]) == ["t_s", "theta_rad", "omega_rad_s", "tip_deflection_m",
+                             "tip_axial_m", "energy_j", "momentum_kg_m2_s"]
+    assert len(rows) >= 400 and float(rows[-1]["t_s"]) == 5.0
+    assert png.read_bytes()[:4] == b"\x89PNG"
+    assert "nan" not in path.read_text().lower()
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["simulate", "slew", "--model", "foam", "--tf", "0"], "duration_s must be > 0"),
+    (["simulate", "slew", "--model", "foam", "--t-end", "-1"], "t_end_s must be > 0"),
+    (["simulate", "torque", "--model", "foam", "--tau0", "inf"], "peak_torque_n_m must be"),
+    (["simulate", "torque", "--model", "natural"], "argument --model: invalid choice"),
+    (["simulate", "torque", "--model", "foam", "--modes", "0"], "modes must be an integer"),
+    (["simulate", "spin", "--model", "foam"], "invalid choice: 'spin'"),
+])
+def test_simulate_refusals(tmp_path, capsys, argv, message):
+    csv_path = tmp_path / "x.csv"
+    assert main(argv + ["--csv", str(csv_path)] if argv[1] in ("slew", "torque") else argv) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1
+    assert not csv_path.exists()
