@@ -157,9 +157,16 @@ def _cmd_simulate(args: argparse.Namespace) -> str:
 
 
 def _cmd_bench(args: argparse.Namespace) -> str:
-    from . import fe_bench
+    if args.suite == "fe":
+        from . import fe_bench
 
-    text = fe_bench.bench_markdown(fe_beam(_scene(args), args.plane))
+        text = fe_bench.bench_markdown(fe_beam(_scene(args), args.plane))
+    else:
+        if args.scene or args.plane:
+            raise UsageError("flexsat: error: bench maneuvers runs the paper's satellite only")
+        from . import maneuver_bench
+
+        text = maneuver_bench.bench_markdown()
     if args.out:
         with atomic_path(args.out) as tmp:
             tmp.write_text(text + "\n")
@@ -256,7 +263,9 @@ def build_parser() -> argparse.ArgumentParser:
         q.add_argument("--json", action="store_true", help="print the summary as JSON")
         q.set_defaults(run=_cmd_simulate)
 
-    p = sub.add_parser("bench", help="measured speed and accuracy tables (FE)")
+    p = sub.add_parser("bench", help="measured speed and accuracy tables")
+    p.add_argument("suite", nargs="?", choices=["fe", "maneuvers"], default="fe",
+                   help="fe: eigen-solver and Campbell; maneuvers: integrators (default fe)")
     _common(p, elements=False)
     p.add_argument("--out", metavar="FILE.md", help="write the tables to a file")
     p.set_defaults(run=_cmd_bench)

@@ -56,3 +56,8 @@ def test_simulate_refusals(tmp_path, capsys, argv, message):
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1
     assert not csv_path.exists()
+
+
+def test_bench_refuses_a_scene_for_maneuvers(tmp_path, capsys):
+    assert main(["bench", "maneuvers", "--scene", str(tmp_path / "s.toml")]) == 2
+    assert "paper's satellite only" in capsys.readouterr().err
