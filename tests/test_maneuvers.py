@@ -186,3 +186,17 @@ def test_sweep_matches_single_runs():
 def test_bad_maneuver_inputs(call, message):
     with pytest.raises(ValueError, match=message):
         call()
+
+
+def test_many_modes_and_high_spin_stay_stable_and_converge():
+    # hard cases: n = 20 puts bending modes up to ~830 rad/s into the explicit integrator
+    # (steps capped at its stability limit); a spin-up to 20 rad/s is 10× the TLAM critical
+    # speed. Measured tip differences against n = 20 on the 300 N·m slew: 1.2e-4 m (n = 5),
+    # 6.4e-6 m (n = 10): the mode-count series converges.
+    reference = simulate(SAT, SLEW_300, "foam", 40.0, modes=20, samples=401)
+    assert reference.status == "ok" and reference.summary()["energy_drift_rel"] < 1e-12
+    gaps = [np.abs(simulate(SAT, SLEW_300, "foam", 40.0, modes=n, samples=401)
+                   .tip_deflection_m - reference.tip_deflection_m).max() for n in (5, 10)]
+    assert gaps[1] < gaps[0] / 10 and gaps[0] < 1e-3
+    fast = simulate(SAT, SpinUp(20.0, 20.0), "foam", 40.0, modes=10, samples=401)
+    assert fast.status == "ok" and fast.summary()["peak_tip_deflection_m"] < SAT.length
