@@ -85,7 +85,7 @@ class ObservedRate:
         asymptotic points.
     fitted : tuple of int
         The sizes fitted: errors in ``[FLOOR_MULTIPLE · floor, ASYMPTOTIC_CEILING]``, no size
-        beyond the smallest error.
+        beyond the smallest error (see :func:`observed_order` for the floor).
     smallest : float
         Smallest error reached.
     smallest_at : int
@@ -190,7 +190,8 @@ def observed_order(sizes, errors, route: str = "fe", omega_rad_s: float = 0.0,
     omega_rad_s : float
         Label of the result (rad/s).
     floor : float, optional
-        Error level below which points are not trusted (default: the smallest error).
+        Error level below which points are not trusted. Default: the smallest error if a
+        larger size has a larger error (the floor shows), else none.
 
     Returns
     -------
@@ -201,14 +202,17 @@ def observed_order(sizes, errors, route: str = "fe", omega_rad_s: float = 0.0,
     >>> ne = [10, 20, 40, 80, 160]
     >>> rate = observed_order(ne, [1e-4 * (10 / n) ** 4 for n in ne])
     >>> round(rate.slope, 6), rate.fitted, rate.floor_reached
-    (-4.0, (10, 20, 40), False)
+    (-4.0, (10, 20, 40, 80, 160), False)
     >>> rising = [1e-4 * (10 / n) ** 4 for n in ne] + [1e-8]
     >>> observed_order(ne + [320], rising).floor_reached
     True
     """
     size, err = np.asarray(sizes, dtype=float), np.asarray(errors, dtype=float)
     at = int(np.argmin(err))
-    level = float(err[at]) if floor is None else float(floor)
+    if floor is not None:
+        level = float(floor)
+    else:  # a floor shows only where the error stops falling; none seen, none assumed
+        level = float(err[at]) if at < err.size - 1 else 0.0
     use = (err <= ASYMPTOTIC_CEILING) & (err >= FLOOR_MULTIPLE * level) & (size <= size[at])
     fitted = tuple(int(n) for n in size[use])
     slope, reached = None, False

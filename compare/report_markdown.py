@@ -154,7 +154,8 @@ def convergence_section(study: ConvergenceStudy, payload: dict, figures: tuple[s
     lines += _table(["NE"] + [f"Ω = {w:g}" for w in s.fe_omegas_rad_s],
                     [[str(ne)] + [f"{fe_error[(ne, w)]:.2e}" for w in s.fe_omegas_rad_s]
                      for ne in s.fe_elements], "r" * (1 + len(s.fe_omegas_rad_s)))
-    lines += ["", "Observed order in NE (errors between 100× the smallest error and 1e-3; "
+    lines += ["", "Observed order in NE (errors between 100× the floor — the smallest error, "
+                  "when finer meshes do worse — and 1e-3; "
                   "floor reached when a finer mesh lies 10× above the fitted line):", ""]
     lines += [_rate_item(r, "NE") for r in payload["fe_order"]]
     return lines + [""]

@@ -1,0 +1,158 @@
+"""The quick report: every file exists, and its numbers are those of the payload functions."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import re
+import shutil
+
+import numpy as np
+import pytest
+
+import compare.report
+from compare.claims import claims_payload
+from compare.convergence import converge_payload
+from compare.output import to_json
+from compare.progress import ProgressBar
+from compare.report import DETERMINISTIC_FILES, write_report
+from compare.responses import RESPONSE_COLUMNS
+from compare.study_settings import QUICK
+from compare.table2 import table2_payload
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    parent = tmp_path_factory.mktemp("out")
+    summary = write_report(parent / "report", quick=True, progress=False)
+    return parent, summary
+
+
+def load(summary, name):
+    return json.loads((summary.out_dir / name).read_text())
+
+
+def as_json(payload):
+    """The payload as it reads back from a JSON file (tuples become lists)."""
+    return json.loads(to_json(payload))
+
+
+def test_every_file_is_there_and_nothing_else_is_left(report):
+    parent, summary = report
+    assert [p.name for p in parent.iterdir()] == ["report"]  # no temporary folder left
+    for name in DETERMINISTIC_FILES + ("REPORT.md", "run.json", "converge_timings.json",
+                                       "speed_vs_error.csv"):
+        assert name in summary.files
+    text = (summary.out_dir / "REPORT.md").read_text()
+    for section in ("## Table II reconciliation", "## Claims", "## Campbell diagram",
+                    "## Convergence", "## Speed against error", "## Time responses",
+                    "## What was run"):
+        assert section in text
+    links = re.findall(r"\]\(([^)]+)\)", text)
+    figures = [link for link in links if link.endswith(".png")]
+    assert len(figures) == 7
+    for link in links:
+        path = summary.out_dir / link
+        assert path.is_file(), link
+        if link.endswith(".png"):
+            assert path.read_bytes()[:8] == PNG_MAGIC and path.stat().st_size > 10_000
+
+
+def test_table2_and_claims_files_match_the_payloads(report):
+    _, summary = report
+    assert load(summary, "table2.json") == as_json(table2_payload())
+    assert load(summary, "claims.json") == as_json(claims_payload())
+
+
+def test_converge_file_matches_the_payload_without_times(report):
+    _, summary = report
+    payload = as_json(converge_payload(quick=True))
+    timings = payload.pop("timings")
+    assert load(summary, "converge.json") == payload
+    written = load(summary, "converge_timings.json")
+    assert set(written) == set(timings)
+    assert len(written["fe"]) == len(timings["fe"])
+
+
+def test_time_response_files_hold_the_runs(report):
+    _, summary = report
+    summaries = load(summary, "responses.json")
+    assert len(summaries) == 10
+    for key, run in summaries.items():
+        with open(summary.out_dir / "responses" / f"{key}.csv", newline="") as handle:
+            rows = list(csv.reader(handle))
+        assert tuple(rows[0]) == RESPONSE_COLUMNS
+        data = np.array(rows[1:], dtype=float)
+        assert np.all(np.isfinite(data))
+        # 10 significant digits in the file: the peak read back agrees to 1e-9 relative
+        peak = np.abs(data[:, RESPONSE_COLUMNS.index("tip_deflection_m")]).max()
+        assert peak == pytest.approx(run["peak_tip_deflection_m"], rel=1e-9)
+        assert data[-1, 0] == pytest.approx(run["t_end_s"], abs=0.1)
+
+
+def test_campbell_file_has_every_curve(report):
+    _, summary = report
+    with open(summary.out_dir / "campbell.csv", newline="") as handle:
+        rows = list(csv.DictReader(handle))
+    curves = 2 + 2 * len(QUICK.campbell_modes)
+    assert len(rows) == curves * QUICK.campbell_points * 5
+    for row in rows:
+        # exactly one of frequency and growth rate is given, matching the sign of ω²
+        lam = float(row["eigenvalue_rad2_s2"])
+        assert (row["frequency_hz"] != "") == (lam >= 0) != (row["growth_rate_1_s"] != "")
+    crosscheck = load(summary, "crosscheck.json")
+    assert len(crosscheck["campbell"]["max_difference"]) == 2 * len(QUICK.campbell_modes)
+
+
+def test_a_failed_report_leaves_the_old_one_untouched(tmp_path, monkeypatch):
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "REPORT.md").write_text("old")
+
+    def broken(figure, path):
+        raise RuntimeError("disk full")
+
+    monkeypatch.setattr(compare.report, "save_figure", broken)
+    with pytest.raises(RuntimeError, match="disk full"):
+        write_report(target, quick=True, progress=False)
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
+    assert [p.name for p in target.iterdir()] == ["REPORT.md"]
+    assert (target / "REPORT.md").read_text() == "old"
+
+
+def test_a_finished_report_replaces_the_old_one(report, tmp_path):
+    # moving a finished folder over an old one drops the old files
+    _, summary = report
+    target = tmp_path / "report"
+    target.mkdir()
+    (target / "stale.txt").write_text("x")
+    fresh = shutil.copytree(summary.out_dir, tmp_path / ".new")
+    compare.report._move_into_place(fresh, target)
+    assert not (target / "stale.txt").exists() and (target / "REPORT.md").exists()
+    assert [p.name for p in tmp_path.iterdir()] == ["report"]
+
+
+def test_progress_bar_draws_only_on_a_terminal():
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    quiet, loud = io.StringIO(), Terminal()
+    for stream in (quiet, loud):
+        bar = ProgressBar(3, stream=stream)
+        for label in ("a", "b", "c"):
+            bar(label)
+        bar.close()
+    assert quiet.getvalue() == ""
+    assert "3/3" in loud.getvalue() and loud.getvalue().endswith("\n")
+
+
+def test_bad_output_folder_is_refused(tmp_path):
+    with pytest.raises(ValueError, match="does not exist"):
+        write_report(tmp_path / "missing" / "report", quick=True)
+    (tmp_path / "file").write_text("")
+    with pytest.raises(ValueError, match="not a folder"):
+        write_report(tmp_path / "file", quick=True)
