@@ -103,7 +103,8 @@ def evaluate_claims(responses: tuple[CaseResponse, ...] | None = None,
     fe_freq = {case: fem_beam.frequencies(beam, omega, case, 5)
                for case in ("natural", "tlam", "foam")}
     critical = amm.tlam_critical_speed(satellite, modes)
-    critical_fe = fem_beam.critical_speed(beam, "tlam")
+    # on the mesh of the natural frequencies, so that the identity compares like with like
+    critical_fe = fem_beam.critical_speed(beam, "tlam", elements=fe_freq["natural"].elements)
     natural_rad_s = freq["natural"].circular_frequencies_rad_s[0]
     results: dict[str, tuple[str, float | None, Verdict]] = {}
 
@@ -112,13 +113,19 @@ def evaluate_claims(responses: tuple[CaseResponse, ...] | None = None,
                      critical, numeric_verdict(c.printed, critical, "rad/s"))
 
     table_rad_s = 2 * math.pi * table_entry("natural", 1).printed.value
-    verdict = identity_verdict(critical, natural_rad_s, "TLAM critical speed",
-                               "first natural circular frequency", "rad/s")
-    verdict = Verdict(verdict.verdict,
-                      f"{verdict.reason}; Table II's 0.3008 Hz would give "
+    fe_natural_rad_s = 2 * math.pi * fe_freq["natural"].frequencies_hz[0]
+    by_route = [identity_verdict(crit, nat, f"{route} TLAM critical speed",
+                                 "first natural circular frequency", "rad/s")
+                for route, crit, nat in (("AMM", critical, natural_rad_s),
+                                         ("FE", critical_fe, fe_natural_rad_s))]
+    both = all(v.verdict == "reproduced" for v in by_route)
+    verdict = Verdict("reproduced" if both else "not reproduced",
+                      "; ".join(v.reason for v in by_route)
+                      + f"; Table II's {table_entry('natural', 1).printed.text} Hz would give "
                       f"{table_rad_s:.5f} rad/s, {table_rad_s / critical - 1:+.2%} off")
     results["critical-equals-first-natural"] = (
-        f"{critical:.10g} vs {natural_rad_s:.10g} rad/s", critical - natural_rad_s, verdict)
+        f"AMM {critical:.10g} vs {natural_rad_s:.10g} rad/s; FE {critical_fe:.10g} vs "
+        f"{fe_natural_rad_s:.10g} rad/s", critical - natural_rad_s, verdict)
 
     chains = {route: [(name, [f for f in data[case].frequencies_hz])
                       for name, case in (("TLAM", "tlam"), ("natural", "natural"),

@@ -48,7 +48,7 @@ def campbell_comparison_figure(comparison: CampbellComparison) -> Figure:
     ax.set_title("AMM vs FE, worst of five modes")
     ax.set_xlabel("spin Ω (rad/s)")
     ax.set_ylabel("|Δω²| / max(|ω²_FE|, EI/ρAL⁴)")
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=7)
     return figure
 
@@ -64,7 +64,7 @@ def amm_convergence_figure(study: ConvergenceStudy) -> Figure:
     ax.set_xlabel("assumed modes n")
     ax.set_ylabel("worst relative frequency error (modes ≤ min(n, 5))")
     ax.set_title(f"AMM FOAM vs FE (NE = {study.settings.reference_elements})")
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=8)
     return figure
 
@@ -82,7 +82,7 @@ def fe_convergence_figure(study: ConvergenceStudy) -> Figure:
     ax.set_xlabel("elements NE")
     ax.set_ylabel("worst relative error, five lowest frequencies")
     ax.set_title("FE (cubic Hermite) convergence")
-    ax.grid(True, which="both", alpha=0.3)
+    ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=8)
     return figure
 
@@ -107,7 +107,7 @@ def speed_error_figure(study: ConvergenceStudy) -> Figure:
     left.set_xlabel("wall time: assembly + solve (s)")
     left.set_ylabel("worst relative frequency error")
     left.set_title("Frequencies: speed against error")
-    left.grid(True, which="both", alpha=0.3)
+    left.grid(True, which="major", alpha=0.3)
     left.legend(fontsize=7)
     for k, method in enumerate(("compiled", "scipy")):
         rows = [p for p in study.work if p.method == method]
@@ -119,7 +119,7 @@ def speed_error_figure(study: ConvergenceStudy) -> Figure:
     right.set_xlabel("wall time of the integration (s)")
     right.set_ylabel("max tip error vs reference (m)")
     right.set_title(f"Integrators: FOAM slew τ0 = 300 N·m, 0–{study.settings.work_t_end_s:g} s")
-    right.grid(True, which="both", alpha=0.3)
+    right.grid(True, which="major", alpha=0.3)
     right.legend(fontsize=7)
     return figure
 

@@ -171,12 +171,13 @@ def _rate_item(rate: dict, size: str) -> str:
 
 
 def speed_section(study: ConvergenceStudy, figure: str) -> list[str]:
-    """Speed against error: the cheapest point of each method that reaches a few accuracies."""
+    """Speed against error: the smallest model of each route that reaches a few accuracies."""
     lines = ["## Speed against error", "",
              "Same points as above with their measured wall time (best of "
              f"{study.settings.repeat}; times vary from run to run, errors do not). Time is "
              "assembly + eigen-solve for frequencies, the integration alone for maneuvers. "
-             f"AMM counts from n = {COUNT}, where all five modes are compared, as with FE.", "",
+             f"AMM counts from n = {COUNT}, where all five modes are compared, as with FE. The "
+             "table gives the smallest n or NE that reaches each error, and its time.", "",
              f"![Speed against error]({figure})", ""]
     targets = (1e-3, 1e-6, 1e-9)
     rows = []
@@ -187,8 +188,8 @@ def speed_section(study: ConvergenceStudy, figure: str) -> list[str]:
                                     ("FE", [p for p in study.fe if p.omega_rad_s == w], "NE")):
             cells = []
             for target in targets:
-                ok = [p for p in points if p.error <= target]
-                best = min(ok, key=lambda p: p.assemble_s + p.solve_s) if ok else None
+                # the smallest model that reaches the target (times are too noisy to pick by)
+                best = next((p for p in points if p.error <= target), None)
                 cells.append("—" if best is None else
                              f"{(best.assemble_s + best.solve_s) * 1e3:.2f} ms "
                              f"({size} {getattr(best, 'modes', None) or best.elements})")
