@@ -12,12 +12,8 @@ Three questions, each answered from numbers with a stated threshold:
    An entry is flagged when its residual after the fit exceeds half a unit in its last
    printed digit plus the factor's own uncertainty. The fitted factor is compared with what
    rounding of Table I's printed material data can produce.
-3. Is the table consistent with itself? Prescribed hub, simplified model, DESIGN §5: TLAM is
-   exactly ``ω²_tlam = ω²_nat − Ω²``; FOAM is, to first order in Ω² with the coupling of modes
-   neglected, ``ω²_foam ≈ ω²_nat + Ω²(κ_k − 1)``, ``κ_k = φ_kᵀDφ_k / φ_kᵀM2φ_k`` from the
-   AMM natural modes. That approximation's error is measured on the computed model and added
-   to the FOAM interval. An entry is consistent when the interval its printed value allows,
-   mapped through the relation, overlaps the interval of the printed natural entry.
+3. Is the table consistent with itself? Each TLAM and FOAM entry against the natural one of
+   its mode through the relations of DESIGN §5 (:mod:`compare.self_consistency`).
 """
 
 from __future__ import annotations
@@ -33,8 +29,9 @@ import fem_beam
 from .paper import ASSUMED_MODES, TABLE_II, TABLE_II_SOURCE, TABLE_II_SPIN_RAD_S, TableEntry
 from .scale_fit import ScaleFit, fit_common_scale
 from .scene import PAPER_SCENE, Scene, amm_satellite, fe_beam
+from .self_consistency import RelationCheck, relation_checks, relation_finding
 
-__all__ = ["EntryResult", "HypothesisFit", "RelationCheck", "Table2Result", "reconcile_table2",
+__all__ = ["EntryResult", "HypothesisFit", "Table2Result", "reconcile_table2",
            "table2_payload", "table2_text", "HYPOTHESES"]
 
 HYPOTHESES: dict[str, str] = {
@@ -76,26 +73,6 @@ class HypothesisFit:
     hypothesis: str
     reference: str
     fit: ScaleFit
-
-
-@dataclass(frozen=True)
-class RelationCheck:
-    """A TLAM or FOAM entry against the natural entry of the same mode (Hz intervals).
-
-    ``implied_natural_*`` is what the entry's printed interval (widened by the relation's
-    approximation error) implies for the natural frequency; ``consistent`` is whether that
-    overlaps the printed natural interval.
-    """
-
-    case: str
-    mode: int
-    relation: str
-    approximation_error: float
-    implied_natural_low_hz: float
-    implied_natural_high_hz: float
-    natural_low_hz: float
-    natural_high_hz: float
-    consistent: bool
 
 
 @dataclass(frozen=True)
@@ -152,47 +129,6 @@ def _material_rounding_bound() -> float:
     relative = [0.5 * 10.0 ** -len(t.partition(".")[2]) / float(t)
                 for t in _TABLE_I_TEXT.values()]
     return 0.5 * sum(relative)
-
-
-def _interval(entry: TableEntry) -> tuple[float, float]:
-    p = entry.printed
-    return p.value - p.half_unit, p.value + p.half_unit
-
-
-def _relations(table: tuple[TableEntry, ...], natural: amm.FrequencyResult,
-               foam: amm.FrequencyResult,
-               matrices: amm.ModalMatrices) -> tuple[RelationCheck, ...]:
-    omega = TABLE_II_SPIN_RAD_S
-    shift_hz2 = (omega / (2 * math.pi)) ** 2
-    v = natural.eigenvectors
-    kappa = (np.einsum("ik,ij,jk->k", v, matrices.D, v)
-             / np.einsum("ik,ij,jk->k", v, matrices.M2, v))
-    first_order = np.sqrt(natural.eigenvalues_rad2_s2 + omega**2 * (kappa - 1))
-    approx_error = np.abs(first_order / np.sqrt(foam.eigenvalues_rad2_s2) - 1)
-    checks = []
-    for entry in table:
-        if entry.case == "natural":
-            continue
-        k = entry.mode - 1
-        nat_low, nat_high = _interval(next(e for e in table
-                                           if e.case == "natural" and e.mode == entry.mode))
-        low, high = _interval(entry)
-        if entry.case == "tlam":
-            error, offset = 0.0, -shift_hz2
-            relation = "w_tlam^2 = w_nat^2 - Omega^2 (exact)"
-        else:
-            error, offset = float(approx_error[k]), shift_hz2 * (kappa[k] - 1)
-            relation = (f"w_foam^2 = w_nat^2 + Omega^2 (kappa - 1), kappa = {kappa[k]:.6g} "
-                        "(first order)")
-        low, high = low * (1 - error), high * (1 + error)
-        implied_low = math.sqrt(low**2 - offset)
-        implied_high = math.sqrt(high**2 - offset)
-        checks.append(RelationCheck(
-            case=entry.case, mode=entry.mode, relation=relation, approximation_error=error,
-            implied_natural_low_hz=implied_low, implied_natural_high_hz=implied_high,
-            natural_low_hz=nat_low, natural_high_hz=nat_high,
-            consistent=bool(implied_low <= nat_high and implied_high >= nat_low)))
-    return tuple(checks)
 
 
 def _note(entry: TableEntry, residual: float, allowed: float, factor: float,
@@ -272,7 +208,7 @@ def reconcile_table2(scene: Scene = PAPER_SCENE, modes: int = ASSUMED_MODES,
     linear = amm_hz * primary.factor**share
     linearization_error = float(np.max(np.abs(linear / exact - 1)))
 
-    relations = _relations(table, routes["natural"], routes["foam"], matrices)
+    relations = relation_checks(table, routes["natural"], routes["foam"], matrices)
     entries = tuple(
         EntryResult(entry=e, amm_hz=float(a), fe_hz=float(f), amm_rel_dev=float(a / p - 1),
                     fe_rel_dev=float(f / p - 1), elasticity=float(s), residual=float(r),
@@ -324,16 +260,6 @@ def _cause_finding(result: Table2Result) -> str:
     parts.append(f"rounding of Table I's printed E, I, rho, A moves sqrt(EI/rho A) by at most "
                  f"{rounding:.1e}, so it {verdict} explain ln s = {log_s:.2e}")
     return "; ".join(parts)
-
-
-def _relation_finding(result: Table2Result) -> str:
-    bad = [r for r in result.relations if not r.consistent]
-    if not bad:
-        return "every TLAM and FOAM entry is consistent with its natural entry"
-    return "; ".join(
-        f"{r.case.upper()} mode {r.mode} implies a natural frequency of "
-        f"{r.implied_natural_low_hz:.5f}-{r.implied_natural_high_hz:.5f} Hz, outside the "
-        f"printed {r.natural_low_hz:.5f}-{r.natural_high_hz:.5f} Hz" for r in bad)
 
 
 def table2_payload(result: Table2Result | None = None) -> dict:
@@ -420,7 +346,7 @@ def table2_payload(result: Table2Result | None = None) -> dict:
                 "natural_low_hz": r.natural_low_hz, "natural_high_hz": r.natural_high_hz,
                 "consistent": r.consistent} for r in result.relations],
             "foam_first_order_error_max": max(r.approximation_error for r in result.relations),
-            "finding": _relation_finding(result),
+            "finding": relation_finding(result.relations),
         },
     }
 
