@@ -404,7 +404,7 @@ def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mode
                             atol=atol, events=beyond, dense_output=True,
                             max_step=prepared.max_step_s)
         evaluations += sol.nfev
-        steps += sol.t.size  # t_eval samples; solve_ivp does not report accepted steps
+        steps += len(sol.sol.ts) - 1  # accepted steps: the dense output's step boundaries
         rows.append(sol.y.T)
         t_stop = float(sol.t[-1]) if sol.t.size else a
         if sol.status == 1:

@@ -156,6 +156,35 @@ def _cmd_simulate(args: argparse.Namespace) -> str:
     return "\n".join(lines)
 
 
+def _cmd_table2(args: argparse.Namespace) -> str:
+    from .table2 import table2_payload, table2_text
+
+    payload = table2_payload()
+    return to_json(payload) if args.json else table2_text(payload)
+
+
+def _cmd_claims(args: argparse.Namespace) -> str:
+    from .claims import claims_payload, claims_text
+
+    payload = claims_payload()
+    return to_json(payload) if args.json else claims_text(payload)
+
+
+def _cmd_converge(args: argparse.Namespace) -> str:
+    from .convergence import converge_payload, converge_text
+
+    payload = converge_payload(quick=args.quick)
+    return to_json(payload) if args.json else converge_text(payload)
+
+
+def _cmd_report(args: argparse.Namespace) -> str:
+    from .report import write_report
+
+    summary = write_report(args.out, quick=args.quick)
+    return (f"wrote {summary.out_dir}/REPORT.md and {len(summary.files)} files "
+            f"in {summary.wall_s:.1f} s")
+
+
 def _cmd_bench(args: argparse.Namespace) -> str:
     if args.suite == "fe":
         from . import fe_bench
@@ -262,6 +291,24 @@ def build_parser() -> argparse.ArgumentParser:
                        help="tip deflection (FOAM and TLAM overlaid) and phase plane")
         q.add_argument("--json", action="store_true", help="print the summary as JSON")
         q.set_defaults(run=_cmd_simulate)
+
+    p = sub.add_parser("table2", help="reconcile the paper's Table II with AMM and FE")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_cmd_table2)
+
+    p = sub.add_parser("claims", help="the paper's claims with computed verdicts")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_cmd_claims)
+
+    p = sub.add_parser("converge", help="mode-count and mesh convergence, speed vs error")
+    p.add_argument("--quick", action="store_true", help="fewer points (seconds)")
+    p.add_argument("--json", action="store_true", help="print JSON")
+    p.set_defaults(run=_cmd_converge)
+
+    p = sub.add_parser("report", help="write REPORT.md, figures and data (default reports/)")
+    p.add_argument("--out", default="reports", metavar="DIR", help="report folder")
+    p.add_argument("--quick", action="store_true", help="fewer points (a few seconds)")
+    p.set_defaults(run=_cmd_report)
 
     p = sub.add_parser("bench", help="measured speed and accuracy tables")
     p.add_argument("suite", nargs="?", choices=["fe", "maneuvers"], default="fe",

@@ -34,6 +34,7 @@ def test_compiled_integrator_matches_solve_ivp(maneuver, model, t_end, full):
     a = simulate(SAT, maneuver, model, t_end, full=full, samples=401)
     b = simulate(SAT, maneuver, model, t_end, full=full, samples=401, method="scipy")
     assert a.status == b.status == "ok"
+    assert abs(a.steps - b.steps) <= 2  # the same step sequence, not just the same answer
     np.testing.assert_allclose(a.tip_deflection_m, b.tip_deflection_m, rtol=0, atol=1e-9)
     np.testing.assert_allclose(a.omega_rad_s, b.omega_rad_s, rtol=0, atol=1e-10)
     np.testing.assert_allclose(a.energy_j, b.energy_j, rtol=1e-9, atol=1e-12)
