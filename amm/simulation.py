@@ -29,15 +29,15 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from . import compiled
 from ._checks import check_choice, check_finite, check_flag, check_modes
 from .basis import cantilever_modes, rod_modes
-from .equations import EquationsOfMotion
 from .maneuvers import Maneuver, SpinUp, TorqueSlew
 from .matrices import ModalMatrices, modal_matrices, shape_integral
 from .parameters import Satellite
+from .reference import axial_stretch, integrate_reference, numpy_rhs
+from .trajectory import Trajectory, invariants
 
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
            "DIVERGENCE_MULTIPLE",
@@ -74,106 +74,6 @@ _AXIAL_CODE = {"none": compiled.AXIAL_NONE, "dynamic": compiled.AXIAL_DYNAMIC,
                "quasi-static": compiled.AXIAL_QUASI_STATIC}
 _STATUS = {compiled.STATUS_OK: "ok", compiled.STATUS_BOUND: "diverged",
            compiled.STATUS_NONFINITE: "diverged", compiled.STATUS_STEP: "failed"}
-
-
-@dataclass(frozen=True, eq=False)
-class Trajectory:
-    """A simulated maneuver: samples of the state, derived outputs and how the run ended.
-
-    Attributes
-    ----------
-    maneuver : SpinUp or TorqueSlew
-        What was flown.
-    model : {"foam", "tlam"}
-    full : bool
-        Axial field included.
-    axial : {"none", "quasi-static", "dynamic"}
-        How the axial field was treated.
-    modes : int
-        Assumed modes per field.
-    t_s, theta_rad, omega_rad_s : ndarray
-        Sample times (s), hub angle (rad) and rate (rad/s).
-    q2, q1 : ndarray
-        Transverse and axial modal coordinates (m), shape (samples, n); q1 is None for the
-        simplified model.
-    tip_deflection_m, tip_axial_m : ndarray
-        Transverse tip displacement v(L) and, for the full model, axial tip displacement
-        u(L) = φ1(L)·q1 − ½ q2ᵀS(L)q2 (FOAM; TLAM has no foreshortening) (m).
-    energy_j, momentum_kg_m2_s : ndarray
-        T + U (J) and ∂T/∂θ̇ (kg·m²/s) at each sample.
-    status : {"ok", "diverged", "failed"}
-    stop_reason : str or None
-        Why a run that is not ``ok`` stopped.
-    t_stop_s : float
-        Time reached (s).
-    steps, rejected, evaluations : int
-        Accepted steps, rejected steps, right-hand-side evaluations.
-    wall_s : float
-        Wall time of the integration alone (s).
-    method : {"compiled", "scipy"}
-    """
-
-    maneuver: Maneuver
-    model: str
-    full: bool
-    axial: str
-    modes: int
-    t_s: np.ndarray
-    theta_rad: np.ndarray
-    omega_rad_s: np.ndarray
-    q2: np.ndarray
-    q1: np.ndarray | None
-    tip_deflection_m: np.ndarray
-    tip_axial_m: np.ndarray | None
-    energy_j: np.ndarray
-    momentum_kg_m2_s: np.ndarray
-    jacobi_j: np.ndarray
-    status: str
-    stop_reason: str | None
-    t_stop_s: float
-    steps: int
-    rejected: int
-    evaluations: int
-    wall_s: float
-    method: str
-
-    def summary(self) -> dict:
-        """The ``flexsat simulate --json`` summary (see the CLI)."""
-        after = self.t_s > self.maneuver.end_s
-        tip = np.abs(self.tip_deflection_m)
-        prescribed = isinstance(self.maneuver, SpinUp)
-        # with τ = 0 after a slew, T + U and ∂T/∂θ̇ are conserved; after a prescribed spin-up
-        # the hub rate is held by the motor, and the conserved quantity is the Jacobi integral
-        conserved = self.jacobi_j if prescribed else self.energy_j
-        return {
-            "status": self.status,
-            "t_end_s": float(self.t_stop_s),
-            "diverged_at_s": float(self.t_stop_s) if self.status == "diverged" else None,
-            "stop_reason": self.stop_reason,
-            "peak_tip_deflection_m": float(tip.max()),
-            "residual_tip_amplitude_m": float(tip[after].max()) if after.any() else None,
-            "peak_omega_rad_s": float(np.max(np.abs(self.omega_rad_s))),
-            "final_omega_rad_s": float(self.omega_rad_s[-1]),
-            "energy_drift_rel": _drift(conserved, after),
-            "energy_drift_quantity": "jacobi_integral" if prescribed else "energy",
-            "momentum_drift_rel": None if prescribed else _drift(self.momentum_kg_m2_s, after),
-            "steps": int(self.steps),
-            "wall_s": float(self.wall_s),
-            "model": self.model,
-            "full": self.full,
-            "axial": self.axial,
-            "modes": self.modes,
-            "method": self.method,
-        }
-
-
-def _drift(values: np.ndarray, part: np.ndarray) -> float | None:
-    """Spread of ``values`` over ``part``, relative to the largest |value| over the run."""
-    if part.sum() < 2:
-        return None
-    scale = float(np.max(np.abs(values)))
-    spread = float(np.ptp(values[part]))
-    return spread / scale if scale > 0 else spread
 
 
 @dataclass(frozen=True)
@@ -384,131 +284,14 @@ def _state_at(y_seg, filled, wanted, y_start, a, b, t_seg, system, rtol, atol, p
 
 
 def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed):
-    eom = EquationsOfMotion(prepared.matrices, model=model, full=prepared.axial == "dynamic")
-    rhs = _numpy_rhs(eom, prepared, maneuver)
-    n2 = prepared.matrices.modes
-    i2 = prepared.n_state - 2 * n2
-
-    def beyond(t, y):
-        return bound - abs(prepared.tip2 @ y[i2:i2 + n2])
-
-    beyond.terminal = True
-    y = np.zeros(prepared.n_state)
-    rows, steps, evaluations = [], 0, 0
-    status, t_stop, reason = "ok", 0.0, None
-    for index, (a, b) in enumerate(_segments(maneuver, t_end)):
-        lo = 0 if index == 0 else np.searchsorted(t_out, a, side="right")
-        hi = np.searchsorted(t_out, b, side="right")
-        with np.errstate(all="ignore"):
-            sol = solve_ivp(rhs, (a, b), y, method="DOP853", t_eval=t_out[lo:hi], rtol=rtol,
-                            atol=atol, events=beyond, dense_output=True,
-                            max_step=prepared.max_step_s)
-        evaluations += sol.nfev
-        steps += len(sol.sol.ts) - 1  # accepted steps: the dense output's step boundaries
-        rows.append(sol.y.T)
-        t_stop = float(sol.t[-1]) if sol.t.size else a
-        if sol.status == 1:
-            t_stop = float(sol.t_events[0][0])
-            status, reason = "diverged", _reason(compiled.STATUS_BOUND, t_stop, bound)
-            break
-        if sol.status != 0 or not np.all(np.isfinite(sol.y)):
-            status = "diverged" if not np.all(np.isfinite(sol.y)) else "failed"
-            reason = f"solve_ivp stopped at t = {t_stop:.6g} s: {sol.message}"
-            break
-        y = sol.sol(b)
-        t_stop = b
-    stop_time = None
-    if status == "diverged" and sol.status == 1:
-        rows.append(sol.y_events[0][:1])  # the state where the bound was crossed
-        stop_time = t_stop
-    y_out = np.vstack(rows)
-    finite = np.all(np.isfinite(y_out), axis=1)
-    y_out = y_out[: np.argmin(finite) if not finite.all() else len(y_out)]
+    rhs = numpy_rhs(prepared.matrices, model, prepared.axial, maneuver, prepared.free)
+    y_out, status, t_stop, steps, evaluations, stop_time, message = integrate_reference(
+        rhs, prepared.n_state, _segments(maneuver, t_end), t_out, rtol, atol, prepared.tip2,
+        bound, prepared.max_step_s)
+    reason = message
+    if status == "diverged" and stop_time is not None:
+        reason = _reason(compiled.STATUS_BOUND, t_stop, bound)
     return y_out, len(y_out), status, t_stop, (steps, 0, evaluations), reason, stop_time
-
-
-def _numpy_rhs(eom: EquationsOfMotion, prepared: _Model, maneuver: Maneuver):
-    """A straightforward right-hand side: mass matrix and forces rebuilt and solved per call."""
-    m = prepared.matrices
-    n = m.modes
-    axial = prepared.axial
-
-    def coordinates(theta, q1, q2):
-        return np.concatenate([[theta], q1, q2]) if eom.full else np.concatenate([[theta], q2])
-
-    if prepared.free:
-        def rhs(t, y):
-            torque = float(maneuver.torque(t))
-            if axial == "quasi-static":
-                return _condensed_free(eom, m, y, torque)
-            dof = eom.dof
-            eta, eta_dot = _free_split(y, eom)
-            return np.concatenate([eta_dot, eom.accelerations(eta, eta_dot, torque)])[
-                _free_order(dof, eom.full, n)]
-        return rhs
-
-    def rhs(t, y):
-        theta, rate, accel = maneuver.angle(t), maneuver.rate(t), maneuver.acceleration(t)
-        if axial == "dynamic":
-            q1, u1, q2, u2 = np.split(y, 4)
-        else:
-            q2, u2 = np.split(y, 2)
-            q1 = u1 = np.zeros(n)
-        if axial == "quasi-static":
-            q1 = _stretch(m, float(rate))
-        if axial == "none":
-            eta = coordinates(float(theta), q1, q2)
-            eta_dot = coordinates(float(rate), u1, u2)
-            return np.concatenate([u2, eom.elastic_accelerations(eta, eta_dot, float(accel))])
-        full_eom = EquationsOfMotion(m, model=eom.model, full=True)
-        eta = np.concatenate([[theta], q1, q2])
-        eta_dot = np.concatenate([[rate], u1, u2])
-        if axial == "dynamic":
-            acc = full_eom.elastic_accelerations(eta, eta_dot, float(accel))
-            return np.concatenate([u1, acc[:n], u2, acc[n:]])
-        mass = full_eom.mass_matrix(eta)
-        force = full_eom.generalized_forces(eta, eta_dot)
-        rows = slice(1 + n, None)
-        acc2 = np.linalg.solve(mass[rows, rows], force[rows] - mass[rows, 0] * accel)
-        return np.concatenate([u2, acc2])
-
-    return rhs
-
-
-def _stretch(m: ModalMatrices, rate: float) -> np.ndarray:
-    return np.linalg.solve(m.K1 - rate**2 * m.M1, rate**2 * m.V1)
-
-
-def _free_split(y, eom):
-    """Compiled layout (θ, θ̇, q1, q̇1, q2, q̇2) → (η, η̇) of the equations of motion."""
-    n = eom.modes
-    if eom.full:
-        theta, rate, q1, u1, q2, u2 = y[0], y[1], y[2:2 + n], y[2 + n:2 + 2 * n], \
-            y[2 + 2 * n:2 + 3 * n], y[2 + 3 * n:]
-        return np.concatenate([[theta], q1, q2]), np.concatenate([[rate], u1, u2])
-    return np.concatenate([[y[0]], y[2:2 + n]]), np.concatenate([[y[1]], y[2 + n:]])
-
-
-def _free_order(dof, full, n):
-    """Index map (η, η̇) → compiled layout."""
-    if full:
-        return np.concatenate([[0, dof], np.arange(1, 1 + n), dof + np.arange(1, 1 + n),
-                               np.arange(1 + n, dof), dof + np.arange(1 + n, dof)])
-    return np.concatenate([[0, dof], np.arange(1, dof), dof + np.arange(1, dof)])
-
-
-def _condensed_free(eom, m, y, torque):
-    n = m.modes
-    theta, rate, q2, u2 = y[0], y[1], y[2:2 + n], y[2 + n:]
-    q1 = _stretch(m, float(rate))
-    full_eom = EquationsOfMotion(m, model=eom.model, full=True)
-    eta = np.concatenate([[theta], q1, q2])
-    eta_dot = np.concatenate([[rate], np.zeros(n), u2])
-    mass = full_eom.mass_matrix(eta)
-    force = full_eom.generalized_forces(eta, eta_dot, torque)
-    keep = np.concatenate([[0], np.arange(1 + n, 1 + 2 * n)])
-    acc = np.linalg.solve(mass[np.ix_(keep, keep)], force[keep])
-    return np.concatenate([[rate, acc[0]], u2, acc[1:]])
 
 
 def _trajectory(satellite, prepared, maneuver, model, full, treatment, modes, t, y, status,
@@ -526,11 +309,11 @@ def _trajectory(satellite, prepared, maneuver, model, full, treatment, modes, t,
     if treatment == "dynamic":
         q1, u1 = y[:, off:off + n], y[:, off + n:off + 2 * n]
     elif treatment == "quasi-static":
-        q1 = np.array([_stretch(m, float(w)) for w in rate]).reshape(-1, n)
+        q1 = np.array([axial_stretch(m, float(w)) for w in rate]).reshape(-1, n)
         u1 = np.zeros_like(q1)
     else:
         q1 = u1 = None
-    energy, momentum, jacobi = _energies(m, prepared.foam, rate, q1, u1, q2, u2)
+    energy, momentum, jacobi = invariants(m, prepared.foam, rate, q1, u1, q2, u2)
     tip = q2 @ prepared.tip2
     tip_axial = None
     if q1 is not None:
@@ -546,22 +329,3 @@ def _trajectory(satellite, prepared, maneuver, model, full, treatment, modes, t,
                       method=method)
 
 
-def _energies(m: ModalMatrices, foam: float, rate, q1, u1, q2, u2):
-    """T + U, ∂T/∂θ̇ and the Jacobi integral T₂ + U − T₀ at every sample (vectorized)."""
-    def quad(a, mat, b):
-        return np.einsum("ta,ab,tb->t", a, mat, b)
-
-    inertia = m.rigid_inertia + quad(q2, m.M2 - foam * m.D, q2)
-    coupling = u2 @ m.V2
-    elastic_t = 0.5 * quad(u2, m.M2, u2)
-    strain = 0.5 * quad(q2, m.K2, q2)
-    if q1 is not None:
-        inertia = inertia + 2 * (q1 @ m.V1) + quad(q1, m.M1, q1)
-        coupling = coupling + quad(q1, m.R, u2) - quad(q2, m.R.T, u1)
-        elastic_t = elastic_t + 0.5 * quad(u1, m.M1, u1)
-        strain = strain + 0.5 * quad(q1, m.K1, q1)
-    rigid_t = 0.5 * rate**2 * inertia
-    energy = rigid_t + rate * coupling + elastic_t + strain
-    momentum = rate * inertia + coupling
-    jacobi = elastic_t + strain - rigid_t
-    return energy, momentum, jacobi

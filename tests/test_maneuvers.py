@@ -201,3 +201,35 @@ def test_many_modes_and_high_spin_stay_stable_and_converge():
     assert gaps[1] < gaps[0] / 10 and gaps[0] < 1e-3
     fast = simulate(SAT, SpinUp(20.0, 20.0), "foam", 40.0, modes=10, samples=401)
     assert fast.status == "ok" and fast.summary()["peak_tip_deflection_m"] < SAT.length
+
+
+
+@pytest.mark.parametrize("full", [False, True])
+@pytest.mark.parametrize("model", ["foam", "tlam"])
+def test_vectorized_invariants_equal_the_equations_energies(model, full):
+    # the trajectory's per-sample T + U, ∂T/∂θ̇ and Jacobi integral against the energies of
+    # EquationsOfMotion at random states (round-off agreement)
+    from amm import modal_matrices
+    from amm.equations import EquationsOfMotion
+    from amm.trajectory import invariants
+
+    rng = np.random.default_rng(7)
+    matrices = modal_matrices(SAT, 4, axial=full)
+    eom = EquationsOfMotion(matrices, model=model, full=full)
+    samples, n = 6, 4
+    rate = rng.normal(size=samples)
+    q2, u2 = rng.normal(scale=0.3, size=(2, samples, n))
+    q1, u1 = rng.normal(scale=1e-3, size=(2, samples, n)) if full else (None, None)
+    energy, momentum, jacobi = invariants(matrices, 1.0 if model == "foam" else 0.0, rate, q1,
+                                          u1, q2, u2)
+    for i in range(samples):
+        parts = [[0.0]] + ([q1[i]] if full else []) + [q2[i]]
+        rates = [[rate[i]]] + ([u1[i]] if full else []) + [u2[i]]
+        eta, eta_dot = np.concatenate(parts), np.concatenate(rates)
+        assert energy[i] == pytest.approx(eom.energy(eta, eta_dot), rel=1e-12)
+        assert momentum[i] == pytest.approx(eom.angular_momentum(eta, eta_dot), rel=1e-12)
+        still = np.concatenate([[0.0], eta_dot[1:]])
+        # Jacobi: T₂ + U − T₀, T₂ from the elastic rates alone, T₀ from the spin alone
+        t2 = eom.kinetic_energy(eta, still)
+        t0 = eom.kinetic_energy(eta, np.concatenate([[rate[i]], 0 * eta_dot[1:]]))
+        assert jacobi[i] == pytest.approx(t2 + eom.potential_energy(eta) - t0, rel=1e-12)

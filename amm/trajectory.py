@@ -1,0 +1,141 @@
+"""A simulated maneuver as data: samples, derived outputs, invariants and how the run ended."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .maneuvers import Maneuver, SpinUp
+from .matrices import ModalMatrices
+
+__all__ = ["Trajectory", "invariants"]
+
+
+@dataclass(frozen=True, eq=False)
+class Trajectory:
+    """A simulated maneuver: samples of the state, derived outputs and how the run ended.
+
+    Attributes
+    ----------
+    maneuver : SpinUp or TorqueSlew
+        What was flown.
+    model : {"foam", "tlam"}
+    full : bool
+        Axial field included.
+    axial : {"none", "quasi-static", "dynamic"}
+        How the axial field was treated.
+    modes : int
+        Assumed modes per field.
+    t_s, theta_rad, omega_rad_s : ndarray
+        Sample times (s), hub angle (rad) and rate (rad/s).
+    q2, q1 : ndarray
+        Transverse and axial modal coordinates (m), shape (samples, n); q1 is None for the
+        simplified model.
+    tip_deflection_m, tip_axial_m : ndarray
+        Transverse tip displacement v(L) and, for the full model, axial tip displacement
+        u(L) = φ1(L)·q1 − ½ q2ᵀS(L)q2 (FOAM; TLAM has no foreshortening) (m).
+    energy_j, momentum_kg_m2_s : ndarray
+        T + U (J) and ∂T/∂θ̇ (kg·m²/s) at each sample.
+    jacobi_j : ndarray
+        T₂ + U − T₀ (J): the invariant while the hub rate is held constant.
+    status : {"ok", "diverged", "failed"}
+    stop_reason : str or None
+        Why a run that is not ``ok`` stopped.
+    t_stop_s : float
+        Time reached (s).
+    steps, rejected, evaluations : int
+        Accepted steps, rejected steps, right-hand-side evaluations.
+    wall_s : float
+        Wall time of the integration alone (s).
+    method : {"compiled", "scipy"}
+    """
+
+    maneuver: Maneuver
+    model: str
+    full: bool
+    axial: str
+    modes: int
+    t_s: np.ndarray
+    theta_rad: np.ndarray
+    omega_rad_s: np.ndarray
+    q2: np.ndarray
+    q1: np.ndarray | None
+    tip_deflection_m: np.ndarray
+    tip_axial_m: np.ndarray | None
+    energy_j: np.ndarray
+    momentum_kg_m2_s: np.ndarray
+    jacobi_j: np.ndarray
+    status: str
+    stop_reason: str | None
+    t_stop_s: float
+    steps: int
+    rejected: int
+    evaluations: int
+    wall_s: float
+    method: str
+
+    def summary(self) -> dict:
+        """The ``flexsat simulate --json`` summary (see the CLI)."""
+        after = self.t_s > self.maneuver.end_s
+        tip = np.abs(self.tip_deflection_m)
+        prescribed = isinstance(self.maneuver, SpinUp)
+        # with τ = 0 after a slew, T + U and ∂T/∂θ̇ are conserved; after a prescribed spin-up
+        # the hub rate is held by the motor, and the conserved quantity is the Jacobi integral
+        conserved = self.jacobi_j if prescribed else self.energy_j
+        return {
+            "status": self.status,
+            "t_end_s": float(self.t_stop_s),
+            "diverged_at_s": float(self.t_stop_s) if self.status == "diverged" else None,
+            "stop_reason": self.stop_reason,
+            "peak_tip_deflection_m": float(tip.max()),
+            "residual_tip_amplitude_m": float(tip[after].max()) if after.any() else None,
+            "peak_omega_rad_s": float(np.max(np.abs(self.omega_rad_s))),
+            "final_omega_rad_s": float(self.omega_rad_s[-1]),
+            "energy_drift_rel": _drift(conserved, after),
+            "energy_drift_quantity": "jacobi_integral" if prescribed else "energy",
+            "momentum_drift_rel": None if prescribed else _drift(self.momentum_kg_m2_s, after),
+            "steps": int(self.steps),
+            "wall_s": float(self.wall_s),
+            "model": self.model,
+            "full": self.full,
+            "axial": self.axial,
+            "modes": self.modes,
+            "method": self.method,
+        }
+
+
+def _drift(values: np.ndarray, part: np.ndarray) -> float | None:
+    """Spread of ``values`` over ``part``, relative to the largest |value| over the run."""
+    if part.sum() < 2:
+        return None
+    scale = float(np.max(np.abs(values)))
+    spread = float(np.ptp(values[part]))
+    return spread / scale if scale > 0 else spread
+
+
+
+def invariants(m: ModalMatrices, foam: float, rate, q1, u1, q2, u2):
+    """T + U (J), ∂T/∂θ̇ (kg·m²/s) and the Jacobi integral T₂ + U − T₀ (J) per sample.
+
+    Vectorized over samples (rows); the same energies as
+    :class:`amm.equations.EquationsOfMotion`, which a test checks. ``foam`` is 1.0 for FOAM,
+    0.0 for TLAM; q1, u1 are None for the simplified model.
+    """
+    def quad(a, mat, b):
+        return np.einsum("ta,ab,tb->t", a, mat, b)
+
+    inertia = m.rigid_inertia + quad(q2, m.M2 - foam * m.D, q2)
+    coupling = u2 @ m.V2
+    elastic_t = 0.5 * quad(u2, m.M2, u2)
+    strain = 0.5 * quad(q2, m.K2, q2)
+    if q1 is not None:
+        inertia = inertia + 2 * (q1 @ m.V1) + quad(q1, m.M1, q1)
+        coupling = coupling + quad(q1, m.R, u2) - quad(q2, m.R.T, u1)
+        elastic_t = elastic_t + 0.5 * quad(u1, m.M1, u1)
+        strain = strain + 0.5 * quad(q1, m.K1, q1)
+    rigid_t = 0.5 * rate**2 * inertia
+    energy = rigid_t + rate * coupling + elastic_t + strain
+    momentum = rate * inertia + coupling
+    jacobi = elastic_t + strain - rigid_t
+    return energy, momentum, jacobi
