@@ -3,53 +3,32 @@ frequencies converging to the converged FE ones as the mode count grows."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 import amm
 import fem_beam
+from compare.crosscheck import projection_check
 from compare.scene import PAPER_SCENE, amm_satellite, fe_beam
+from compare.study_settings import FULL
 
 BEAM = fe_beam(PAPER_SCENE)
 SATELLITE = amm_satellite(PAPER_SCENE)
 
 
-def projected(ne: int, modes: int) -> dict[str, np.ndarray]:
-    """2 Φᵀ A Φ for the FE operators, Φ the Hermite interpolant of the cantilever modes.
-
-    The factored rows are used (A = BᵀB), which keep round-off at ε·NE² (see
-    fem_beam.operators); the factor 2 is the second beam.
-    """
-    ops = fem_beam.assemble(BEAM, ne)
-    x = ops.node_x_m
-    shapes = np.zeros((ops.total_dofs, modes))
-    shapes[0::2] = amm.cantilever_modes(x, BEAM.length, modes)
-    shapes[1::2] = amm.cantilever_modes(x, BEAM.length, modes, derivative=1)
-    phi = shapes[ops.free_dofs]
-    out = {}
-    for name, rows in (("D", ops.slope_rows), ("M2", ops.value_rows), ("K2", ops.curvature_rows)):
-        y = rows @ phi
-        out[name] = 2.0 * y.T @ y
-    return out
-
-
-def relative_gap(ne: int, modes: int) -> dict[str, float]:
-    matrices = amm.modal_matrices(SATELLITE, modes, axial=False)
-    return {name: float(np.abs(value - getattr(matrices, name)).max()
-                        / np.abs(getattr(matrices, name)).max())
-            for name, value in projected(ne, modes).items()}
-
-
 def test_projected_fe_geometric_stiffness_equals_d():
-    # The gap is the Hermite interpolation error of the modes: O(h⁴) for D and M2, O(h²)
-    # for K2 (curvature of a cubic interpolant). Measured: D 2.8e-8 (NE 250) → 1.8e-9 (500)
-    # → 1.2e-10 (1000), i.e. ×16 per halving; the tolerance sits a factor ~4 above that.
-    coarse, fine, finer = relative_gap(250, 5), relative_gap(500, 5), relative_gap(1000, 5)
-    assert finer["D"] < 5e-10 and finer["M2"] < 5e-10
-    for name in ("D", "M2"):
-        assert np.log2(coarse[name] / fine[name]) == pytest.approx(4.0, abs=0.3)
-    assert np.log2(coarse["K2"] / fine["K2"]) > 1.8
-    assert finer["K2"] < 1e-6
+    # 2ΦᵀAΦ, Φ the Hermite interpolant of the cantilever modes, against the AMM matrices.
+    # The gap is the interpolation error of the modes: measured D 2.8e-8 (NE 250) → 1.8e-9
+    # (500) → 1.1e-10 (1000), ×16 per halving (order 4), and the same order for M2 and K2;
+    # the bound at NE = 1000 sits a factor ~4 above the measured gap.
+    check = projection_check(settings=replace(FULL, projection_elements=(250, 500, 1000)))
+    for name in ("D", "M2", "K2"):
+        coarse, fine, finer = check.gaps[name]
+        assert finer < 5e-10
+        assert np.log2(coarse / fine) == pytest.approx(4.0, abs=0.3)
+        assert check.orders[name] == pytest.approx(4.0, abs=0.3)
 
 
 @pytest.mark.parametrize(("omega", "tolerance"), [(1.0, 5e-10), (20.0, 1e-4)])
@@ -75,8 +54,6 @@ def test_amm_foam_converges_to_fe_from_above(omega, tolerance):
 def test_table2_setting_agrees_between_routes(model, plane):
     # n = 5 against FE: natural is exact in both (cantilever modes); TLAM in plane only
     # shifts by −Ω²; FOAM carries the n = 5 truncation, measured 3.6e-6 in ω² at Ω = 1.
-    from dataclasses import replace
-
     beam, sat = replace(BEAM, plane=plane), replace(SATELLITE, plane=plane)
     fe = fem_beam.frequencies(beam, 1.0, model, 5, elements=1000).eigenvalues_rad2_s2
     am = amm.frequencies(sat, model, 1.0, modes=5).eigenvalues_rad2_s2
