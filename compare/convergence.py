@@ -28,6 +28,7 @@ import fem_beam
 from amm.maneuvers import TorqueSlew
 from amm.simulation import simulate
 from fem_beam.modal import frequencies_on
+from fem_beam.operators import build_operators
 
 from .scene import PAPER_SCENE, Scene, amm_satellite, fe_beam
 from .study_settings import FULL, StudySettings, Tick, best_time, settings_for
@@ -136,7 +137,7 @@ def _relative_error(values_rad2_s2: np.ndarray, reference_rad2_s2: np.ndarray) -
 
 
 def _reference(beam: fem_beam.Beam, omegas, elements: int) -> dict[float, np.ndarray]:
-    ops = fem_beam.assemble.__wrapped__(beam, elements)  # uncached: not kept in fem_beam's cache
+    ops = build_operators(beam, elements)  # uncached: not kept in fem_beam's cache
     return {w: frequencies_on(ops, w, "foam", COUNT).eigenvalues_rad2_s2 for w in omegas}
 
 
@@ -161,7 +162,7 @@ def _fe_points(beam, settings, reference, tick) -> list[FePoint]:
     analytic = amm.cantilever_roots(COUNT) ** 4 * beam.frequency_scale_rad2_s2
     points = []
     for ne in settings.fe_elements:
-        assemble_s, ops = best_time(lambda ne=ne: fem_beam.assemble.__wrapped__(beam, ne),
+        assemble_s, ops = best_time(lambda ne=ne: build_operators(beam, ne),
                                     settings.repeat)
         for w in settings.fe_omegas_rad_s:
             model = "natural" if w == 0 else "foam"

@@ -23,7 +23,7 @@ from skfem import Basis, ElementLineHermite, MeshLine, asm
 from . import forms
 from .structure import Beam
 
-__all__ = ["BeamOperators", "assemble", "QUADRATURE_ORDER"]
+__all__ = ["BeamOperators", "assemble", "build_operators", "QUADRATURE_ORDER"]
 
 QUADRATURE_ORDER = 6
 """Exact for every form: Hermite cubics give degree 6 in the mass and, with the quadratic
@@ -118,9 +118,8 @@ def _factor_rows(shape, scale, weights, element_dofs, ndofs) -> sp.csr_matrix:
     return sp.csr_matrix((data.ravel(), (rows.ravel(), cols.ravel())), shape=(nel * nq, ndofs))
 
 
-@lru_cache(maxsize=16)
-def assemble(beam: Beam, elements: int) -> BeamOperators:
-    """Mesh the beam uniformly and assemble its operators once (cached per beam and NE).
+def build_operators(beam: Beam, elements: int) -> BeamOperators:
+    """Mesh the beam uniformly and assemble its operators (uncached; see :func:`assemble`).
 
     Parameters
     ----------
@@ -136,7 +135,7 @@ def assemble(beam: Beam, elements: int) -> BeamOperators:
     Examples
     --------
     >>> from fem_beam import PAPER_BEAM
-    >>> ops = assemble(PAPER_BEAM, 10)
+    >>> ops = build_operators(PAPER_BEAM, 10)
     >>> ops.bending.shape
     (20, 20)
     """
@@ -188,3 +187,10 @@ def assemble(beam: Beam, elements: int) -> BeamOperators:
         slope_rows=slope[:, free].tocsr(),
         value_rows=value[:, free].tocsr(),
     )
+
+
+@lru_cache(maxsize=16)
+def assemble(beam: Beam, elements: int) -> BeamOperators:
+    """:func:`build_operators`, cached per (frozen) beam and NE: a Campbell sweep, a mesh
+    choice and a critical-speed search on one mesh assemble it once."""
+    return build_operators(beam, elements)
