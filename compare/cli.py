@@ -18,6 +18,7 @@ from .scene import PAPER_SCENE, Scene, SceneError, amm_satellite, fe_beam, load_
 __all__ = ["main", "build_parser"]
 
 EXIT_USAGE = 2
+MIN_SAMPLES = 400  # trajectories are written at no fewer dense-output samples
 
 
 class UsageError(Exception):
@@ -127,6 +128,8 @@ def _cmd_modes(args: argparse.Namespace) -> str:
 def _cmd_simulate(args: argparse.Namespace) -> str:
     from amm.maneuvers import SpinUp, TorqueSlew
 
+    if args.samples < MIN_SAMPLES:
+        raise UsageError(f"flexsat: error: --samples must be >= {MIN_SAMPLES}, got {args.samples}")
     satellite = amm_satellite(_scene(args), "in")
     if args.maneuver == "slew":
         maneuver = SpinUp(args.wf, args.tf)

@@ -49,6 +49,7 @@ def test_csv_and_plot(tmp_path, capsys):
     (["simulate", "torque", "--model", "natural"], "argument --model: invalid choice"),
     (["simulate", "torque", "--model", "foam", "--modes", "0"], "modes must be an integer"),
     (["simulate", "spin", "--model", "foam"], "invalid choice: 'spin'"),
+    (["simulate", "torque", "--model", "foam", "--samples", "50"], "--samples must be >= 400"),
 ])
 def test_simulate_refusals(tmp_path, capsys, argv, message):
     csv_path = tmp_path / "x.csv"
