@@ -76,8 +76,7 @@ def bench_markdown() -> str:
     for row in rows:
         base = _baseline_for(rows, row.tip_error_m) if row.method == "compiled" else None
         ratio = f"{base.wall_s / row.wall_s:.0f}x" if base else "-"
-        steps = str(row.steps) if row.method == "compiled" else "-"
-        lines.append(f"| {row.method} | {row.rtol:.0e} | {row.tip_error_m:.1e} | {steps} | "
+        lines.append(f"| {row.method} | {row.rtol:.0e} | {row.tip_error_m:.1e} | {row.steps} | "
                      f"{row.evaluations} | {row.wall_s * 1e3:.1f} | {ratio} |")
 
     taus = np.linspace(10.0, 300.0, 64)
