@@ -266,21 +266,10 @@ def _run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, m
                 rows.append(stop_row)
                 stop_time = t_stop
             break
-        y = _state_at(y_seg, filled, hi - lo, y, a, b, t_out[lo:hi], system, rtol, atol,
-                      prepared, bound, fixed)
+        y = y_stop.copy()  # the kernel ends each segment exactly at its end time
     y_out = np.vstack(rows) if rows else np.zeros((0, prepared.n_state))
     return (y_out, len(y_out), _STATUS[status], t_stop, (steps, rejected, evaluations),
             _reason(status, t_stop, bound), stop_time)
-
-
-def _state_at(y_seg, filled, wanted, y_start, a, b, t_seg, system, rtol, atol, prepared, bound,
-              fixed):
-    """The state at the segment's end, for the next segment's start."""
-    if filled == wanted and t_seg.size and t_seg[-1] == b:
-        return y_seg[filled - 1].copy()
-    end, *_ = compiled.integrate(y_start, a, b, np.array([b]), rtol, atol, MAX_STEPS,
-                                 prepared.tip2, bound, system, fixed, prepared.max_step_s)
-    return end[0].copy()
 
 
 def _run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed):
