@@ -94,13 +94,24 @@ def _interrupts_between_chunks() -> Iterator[Callable[[], None]]:
 
 def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed,
                   max_steps, progress=None):
+    """DOP853 (:mod:`amm.compiled`), or the exponential integrator when the prepared run
+    carries a modal split (:mod:`amm.exponential`)."""
+    integrator = compiled.integrate
+    if prepared.split is not None:
+        from . import exponential
+
+        split = prepared.split
+
+        def integrator(y, t, b, samples, rtol, atol, allowance, tip, i2, bound, system, *rest):
+            return exponential.integrate(y, t, b, samples, rtol, atol, allowance, tip, i2,
+                                         bound, system, split, *rest)
     with _interrupts_between_chunks() as deliver_signals:
         return _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed,
-                       max_steps, deliver_signals, progress)
+                       max_steps, deliver_signals, progress, integrator)
 
 
 def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, max_steps,
-            deliver_signals, progress=None):
+            deliver_signals, progress=None, integrator=compiled.integrate):
     y = np.zeros(prepared.n_state)
     rows = []
     stop_time = None
@@ -117,7 +128,7 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
         while True:
             allowance = min(chunk, max_steps - steps)
             (y_seg, filled, status, t_stop, s, r, e, y_stop, h,
-             rejected_last) = compiled.integrate(
+             rejected_last) = integrator(
                 y, t, b, samples, rtol, atol, allowance, prepared.tip_check, prepared.i2, bound,
                 system, fixed, prepared.max_step_s, h, rejected_last)
             deliver_signals()

@@ -68,6 +68,14 @@ the cap the error control thrashes at the stability limit (measured on the τ0 =
 0–15 s, rtol 1e-8: 25657 steps + 6487 rejected, against 21669 steps and none with the cap;
 tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
+EXPONENTIAL_STEP_FRACTION = 0.25
+"""Exponential integrator: steps are capped at 0.25/ω1, ω1 the lowest flexible frequency of
+the structure at rest. Its oscillation carries most of N (the nonlinear terms scale with the
+deflection), which the three-node quadrature of a step must resolve; where N is small (a
+free hub coasting at low rate) the step estimate alone let steps grow to several seconds and
+the tip error to 5e-5 m on the τ0 = 300 N·m slew at rtol 1e-8. Measured there: cap 1.0 gives
+a tip error floor of ~2e-6 m, 0.5 ~2e-7 m, 0.25 follows rtol (1.7e-7 m at 1e-8, 2.0e-8 m at
+1e-10)."""
 DEFAULT_SAMPLES = 1001
 DEFAULT_MAX_STEPS = 2_000_000
 """Step budget of one run: ~10 s of the full model at n = 5 (60 600 steps per 40 s of
@@ -86,7 +94,7 @@ class StepBudgetError(ValueError):
                          f"beyond max_steps = {max_steps}; shorten t_end_s or raise max_steps")
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
-METHODS: tuple[str, ...] = ("compiled", "scipy", "residual")
+METHODS: tuple[str, ...] = ("compiled", "scipy", "residual", "exponential")
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
 modes of the n = 5 model's range (its fifth mode is 107 rad/s), so the step limit is that of
@@ -111,10 +119,12 @@ class _Model:
     i2: int
     tip_check: np.ndarray
     basis: ResidualBasis | None = None
+    split: tuple | None = None
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
-             axial: str, cutoff_rad_s: float | None = None) -> tuple[_Model, tuple]:
+             axial: str, cutoff_rad_s: float | None = None,
+             exponential: bool = False) -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -135,9 +145,17 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
                        hub, np.ascontiguousarray(basis.phi_low.T @ tip2), basis), system)
     n1 = n if axial == "dynamic" else 0
     n_state = hub + 2 * n1 + 2 * n
-    omega_max = _highest_frequency(matrices, axial == "dynamic")
     variant = _VARIANT[axial]
     system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
+    if exponential:
+        from .exponential import rest_split
+
+        # no stability cap: the oscillators of the rest problem are integrated exactly
+        split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
+        cap = EXPONENTIAL_STEP_FRACTION / float(np.sqrt(np.min(split[0][split[0] > 0])))
+        return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
+                       n_state - 2 * n, tip2, split=split), system)
+    omega_max = _highest_frequency(matrices, axial == "dynamic")
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
                    n_state - 2 * n, tip2), system)
@@ -275,7 +293,11 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         if not cutoff > 0:
             raise ValueError(f"residual_cutoff_rad_s must be > 0, got {residual_cutoff_rad_s!r}")
     treatment = axial if full else "none"
-    prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff)
+    if method == "exponential" and treatment == "quasi-static":
+        raise ValueError("method='exponential' integrates the axial field; use "
+                         "axial='dynamic' (or method='compiled' for axial='quasi-static')")
+    prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
+                                exponential=method == "exponential")
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:
@@ -283,7 +305,13 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     t_out = np.linspace(0.0, t_end, int(samples))
     bound = DIVERGENCE_MULTIPLE * satellite.length
     runner = run_scipy if method == "scipy" else run_compiled
-    if method != "scipy":
+    if method == "exponential":
+        from . import exponential
+
+        exponential.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
+                              float(atol), 1, prepared.tip_check, prepared.i2, bound, system,
+                              prepared.split, 0.0, 1.0, 0.0, False)
+    elif method != "scipy":
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                            float(atol), 1, prepared.tip_check, prepared.i2, bound, system, 0.0,

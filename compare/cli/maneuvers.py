@@ -141,10 +141,12 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="tip-deflection tolerance in metres the chosen modes must meet "
                        "(default 1e-6); explicit --modes win and are still estimated")
         q.add_argument("--full", action="store_true", help="include the axial field")
-        q.add_argument("--integrator", choices=["compiled", "scipy", "residual"],
+        q.add_argument("--integrator", choices=["compiled", "scipy", "residual", "exponential"],
                        default="compiled",
-                       help="compiled DOP853 (default), scipy's solve_ivp DOP853 (reference) "
-                       "or residual: modes above --cutoff held quasi-static (simplified model)")
+                       help="compiled DOP853 (default), scipy's solve_ivp DOP853 (reference), "
+                       "residual: modes above --cutoff held quasi-static (simplified model), "
+                       "or exponential: the elastic modes solved exactly, the step set by "
+                       "accuracy, not by the fastest mode (many modes, --full)")
         q.add_argument("--cutoff", type=float, metavar="RAD_S",
                        help="--integrator residual: highest integrated mode frequency "
                        "(rad/s, default 150)")

@@ -1,0 +1,549 @@
+"""Exponential Runge–Kutta integrator of the maneuvers: the linear elastic part solved exactly.
+
+The equations of motion ``M(x) ẍ = f(t, x, ẋ)`` (generalized coordinates ``x`` = θ for a free
+hub, then ``q1`` in the full model, then ``q2``) are split about the structure at rest,
+
+    ẍ + M0⁻¹K0 x = N(t, x, ẋ),      N = ẍ(t, x, ẋ) + M0⁻¹K0 x,
+
+with ``M0 = M(0)`` and ``K0`` the elastic stiffness. In the modes of the rest problem
+(``K0ψ = μM0ψ``, ``ΨᵀM0Ψ = I``; for a free hub the rigid mode has μ = 0) the left-hand side is
+a set of independent oscillators, which the method integrates exactly, and ``N`` — the spin,
+Coriolis and foreshortening terms and the change of the hub inertia — is smooth and varies on
+the time scale of the hub motion, not of the stiffest mode. So the step is set by the accuracy
+of ``N``, not by the stability of the highest bending or axial mode: this is what makes many
+modes and the full model affordable (docs/theory/time-integration.md, "Exponential
+integrator").
+
+The scheme is Hochbruck & Ostermann's five-stage explicit exponential Runge–Kutta method of
+stiff order four (SIAM J. Numer. Anal. 43, 2005; Acta Numerica 19, 2010, §2.3), with the
+φ-functions of a 2 × 2 oscillator block in closed form. The step is controlled with the
+difference between the fourth-order result and the three-node exponential quadrature that
+uses ``N`` at the new point (evaluated anyway: it is the next step's first stage), an
+estimate of order h⁴ measured in the physical coordinates with the same norm as the DOP853
+path. Samples between steps come from the same quadrature with the φ-functions of the partial
+step (third order), which reproduces the step's result at its end.
+
+``N`` is evaluated with :func:`amm.kernels.rhs`, the compiled right-hand side of the DOP853
+path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerations back.
+"""
+
+from __future__ import annotations
+
+import numba as nb
+import numpy as np
+import scipy.linalg
+
+from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
+from .kernels import SYSTEM_TYPES, hub_motion, rhs
+
+__all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
+
+STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 3, 4
+
+_F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
+_IVEC = nb.int64[::1]
+SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _IVEC)
+_INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
+    _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
+    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
+_SERIES_BELOW = 0.5
+_FACTORIAL = np.array([1.0, 1.0, 2.0, 6.0, 24.0, 120.0])
+
+
+class ModalSplit:
+    """The rest problem's modes, in the layout the compiled integrator reads.
+
+    Attributes
+    ----------
+    mu : ndarray
+        μ = ω² (rad²/s²) of the modes of ``K0ψ = μM0ψ``, ascending; 0 for the rigid mode.
+    psi : ndarray
+        Ψ, physical coordinates from modal ones (columns: M0-orthonormal modes).
+    to_modal : ndarray
+        ΨᵀM0, modal coordinates from physical ones.
+    positions, velocities : ndarray of int64
+        Where each generalized coordinate and its rate sit in the physical state vector.
+    tip : ndarray
+        Tip deflection per unit modal coordinate (m).
+    spin : ndarray
+        Simplified model only: Ψ_qᵀ(M2_spin − D)Ψ_q, the spin mass in modal coordinates.
+    hub_row : ndarray
+        Simplified model, free hub: θ per unit modal coordinate (Ψ's hub row).
+    hub_load : ndarray
+        Simplified model, prescribed hub: Ψ_qᵀV2ᵀ, the modal load per unit θ̈.
+    lean : bool
+        N is evaluated directly in modal coordinates (simplified model) instead of through
+        :func:`amm.kernels.rhs`.
+    """
+
+    def __init__(self, mu, psi, to_modal, positions, velocities, tip, spin=None,
+                 hub_row=None, hub_load=None):
+        self.mu, self.psi, self.to_modal = mu, psi, to_modal
+        self.positions, self.velocities, self.tip = positions, velocities, tip
+        m = mu.size
+        self.lean = spin is not None
+        self.spin = np.ascontiguousarray(spin) if self.lean else np.zeros((m, m))
+        self.hub_row = np.zeros(m) if hub_row is None else np.ascontiguousarray(hub_row)
+        self.hub_load = np.zeros(m) if hub_load is None else np.ascontiguousarray(hub_load)
+
+    def as_tuple(self) -> tuple:
+        """The tuple passed to :func:`integrate`."""
+        return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
+                self.spin, self.hub_row, self.hub_load,
+                np.array([int(self.lean)], dtype=np.int64))
+
+
+def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
+                velocities: np.ndarray, tip_physical: np.ndarray) -> ModalSplit:
+    """Modes of the rest problem ``K0 ψ = μ M0 ψ`` for the exponential integrator.
+
+    Parameters
+    ----------
+    mass, stiffness : ndarray
+        ``M0`` (symmetric positive definite) and ``K0`` (symmetric positive semi-definite) of
+        the generalized coordinates (kg·m², kg·m, kg; N·m/rad, N/m by block).
+    positions, velocities : array_like of int
+        Indices of each generalized coordinate and of its rate in the physical state.
+    tip_physical : ndarray
+        Tip deflection per unit generalized coordinate (m per coordinate unit).
+
+    Returns
+    -------
+    ModalSplit
+    """
+    mu, psi = scipy.linalg.eigh(stiffness, mass)
+    # the rigid hub mode comes out as ±ε·max μ; it is exactly zero
+    mu = np.where(np.abs(mu) <= 1e-12 * max(float(np.max(np.abs(mu))), 1.0), 0.0, mu)
+    if np.any(mu < 0):
+        raise ValueError("the rest stiffness must be positive semi-definite")
+    psi = np.ascontiguousarray(psi)
+    return ModalSplit(np.ascontiguousarray(mu), psi, np.ascontiguousarray(psi.T @ mass),
+                      np.ascontiguousarray(positions, dtype=np.int64),
+                      np.ascontiguousarray(velocities, dtype=np.int64),
+                      np.ascontiguousarray(tip_physical @ psi))
+
+
+@nb.njit(nb.void(_F, _VEC), cache=True, no_cpython_wrapper=True)
+def _coefficients(s, c):
+    """c[m] = Σ_p (−s²)^p / (2p + m)!, m = 0…5: φ_j(τL) = c_j I + c_{j+1} τL for L the
+    oscillator block [[0, 1], [−ω², 0]] and s = ωτ."""
+    if s < _SERIES_BELOW:
+        x = -s * s
+        for m in range(6):
+            term = 1.0 / _FACTORIAL[m]
+            acc = term
+            for p in range(1, 12):
+                term *= x / ((2 * p + m - 1) * (2 * p + m))
+                acc += term
+            c[m] = acc
+        return
+    s2 = s * s
+    c[0] = np.cos(s)
+    c[1] = np.sin(s) / s
+    for m in range(4):
+        c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
+
+
+def oscillator_coefficients(s: float) -> np.ndarray:
+    """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs)."""
+    c = np.zeros(6)
+    _call_coefficients(float(s), c)
+    return c
+
+
+@nb.njit(nb.void(_F, _VEC), cache=True)
+def _call_coefficients(s, c):
+    _coefficients(s, c)
+
+
+@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT), cache=True, no_cpython_wrapper=True)
+def _step_coefficients(h, theta, omega, phi, prop):
+    """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
+    position coefficient, row 2j+1 the velocity one, for j = 0…2 the operators
+    θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh)."""
+    c = np.empty(6)
+    tau = theta * h
+    for k in range(omega.size):
+        _coefficients(omega[k] * tau, c)
+        power = theta
+        for j in range(3):
+            phi[2 * j, k] = power * tau * c[j + 2]
+            phi[2 * j + 1, k] = power * c[j + 1]
+            power *= theta
+        prop[0, k] = c[0]
+        prop[1, k] = tau * c[1]
+        prop[2, k] = omega[k] * omega[k] * tau * c[1]
+
+
+@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC),
+         cache=True, no_cpython_wrapper=True)
+def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
+    """N of the simplified model in the rest modes, one m × m product (docs/theory/
+    time-integration.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
+    free hub: r = ψ0 (τ − 2θ̇ ξ̇·w) + θ̇² w, θ̈ = ψ0·(r − μξ)/(1 + |ψ0|² s), N = r − ψ0 s θ̈;
+    prescribed hub: N = θ̇² w − ṽ θ̈."""
+    m = mu.size
+    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    free = ints[I_FREE] != 0
+    if free:
+        rate = 0.0
+        for k in range(m):
+            rate += hub_row[k] * modal[row, m + k]
+    s = 0.0
+    c = 0.0
+    for i in range(m):
+        acc = 0.0
+        for j in range(m):
+            acc += spin[i, j] * modal[row, j]
+        w[i] = acc
+        s += modal[row, i] * acc
+        c += modal[row, m + i] * acc
+    w2 = rate * rate
+    if free:
+        f0 = third - 2.0 * rate * c
+        num = 0.0
+        norm = 0.0
+        for k in range(m):
+            rk = hub_row[k] * f0 + w2 * w[k]
+            num += hub_row[k] * (rk - mu[k] * modal[row, k])
+            norm += hub_row[k] * hub_row[k]
+        accel = num / (1.0 + norm * s)
+        for k in range(m):
+            loads[out_row, k] = hub_row[k] * f0 + w2 * w[k] - hub_row[k] * s * accel
+    else:
+        for k in range(m):
+            loads[out_row, k] = w2 * w[k] - hub_load[k] * third
+
+
+@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, nb.types.Tuple(SYSTEM_TYPES),
+                 nb.types.Tuple(SPLIT_TYPES), _MAT, _VEC, _VEC, _VEC),
+         cache=True, no_cpython_wrapper=True)
+def _load(t, modal, row, loads, out_row, system, split, work, physical, derivative, accel):
+    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇); ``physical`` gets the state
+    (not on the lean path)."""
+    mu, psi, to_modal, positions, velocities, _, spin, hub_row, hub_load, lean = split
+    ints, reals, ops, vecs = system
+    m = mu.size
+    if lean[0] != 0:
+        _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
+                   accel)
+        return
+    for i in range(m):
+        x = 0.0
+        v = 0.0
+        for j in range(m):
+            x += psi[i, j] * modal[row, j]
+            v += psi[i, j] * modal[row, m + j]
+        physical[positions[i]] = x
+        physical[velocities[i]] = v
+    state = physical.reshape((1, physical.size))
+    out = derivative.reshape((1, derivative.size))
+    rhs(t, state, 0, out, 0, ints, reals, ops, vecs, work)
+    for i in range(m):
+        accel[i] = derivative[velocities[i]]
+    for i in range(m):
+        acc = mu[i] * modal[row, i]
+        for j in range(m):
+            acc += to_modal[i, j] * accel[j]
+        loads[out_row, i] = acc
+
+
+@nb.njit(nb.void(_MAT, _I, _MAT, _I, _MAT, _I), cache=True, no_cpython_wrapper=True)
+def _propagate(modal, src, prop, prow, out, dst):
+    """out[dst] = E(τ) modal[src] with prop rows (c0, τc1, μτc1) starting at prow."""
+    m = modal.shape[1] // 2
+    for k in range(m):
+        a = modal[src, k]
+        b = modal[src, m + k]
+        out[dst, k] = prop[prow, k] * a + prop[prow + 1, k] * b
+        out[dst, m + k] = prop[prow, k] * b - prop[prow + 2, k] * a
+
+
+@nb.njit(nb.void(_MAT, _I, _MAT, _MAT, _F), cache=True, no_cpython_wrapper=True)
+def _add_load(modal, row, weights, loads, h):
+    """modal[row] += h Σ_j (weights rows (2j, 2j+1)) ∘ loads[j] (position, velocity parts)."""
+    m = loads.shape[1]
+    for j in range(loads.shape[0]):
+        for k in range(m):
+            g = h * loads[j, k]
+            modal[row, k] += weights[2 * j, k] * g
+            modal[row, m + k] += weights[2 * j + 1, k] * g
+
+
+@nb.njit(nb.void(_MAT, _I, nb.types.Tuple(SPLIT_TYPES), _MAT, _I), cache=True,
+         no_cpython_wrapper=True)
+def _to_physical(modal, row, split, out, out_row):
+    mu, psi, _, positions, velocities, _, _, _, _, _ = split
+    m = mu.size
+    for i in range(m):
+        x = 0.0
+        v = 0.0
+        for j in range(m):
+            x += psi[i, j] * modal[row, j]
+            v += psi[i, j] * modal[row, m + j]
+        out[out_row, positions[i]] = x
+        out[out_row, velocities[i]] = v
+
+
+@nb.njit(_INTEGRATE_SIG, cache=True)
+def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
+              fixed_step, max_step, h_start, rejected_before):
+    """Integrate from ``t0`` towards ``t_end``; the same contract as
+    :func:`amm.compiled.integrate` (states in the physical layout, samples at ``t_out``,
+    chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
+
+    ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
+    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike.
+    """
+    mu, psi, to_modal, positions, velocities, tip, _, _, _, lean = split
+    m = mu.size
+    n = y0.size
+    omega = np.sqrt(mu)
+    work = np.zeros((WORK_ROWS, system[0][5]))
+    physical = np.zeros(n)
+    derivative = np.zeros(n)
+    accel = np.zeros(m)
+    # rows: 0 accepted state, 1 stage, 2 new state, 3 propagated half step, 4 full step
+    modal = np.zeros((5, 2 * m))
+    for i in range(m):
+        a = 0.0
+        b = 0.0
+        for j in range(m):
+            a += to_modal[i, j] * y0[positions[j]]
+            b += to_modal[i, j] * y0[velocities[j]]
+        modal[0, i] = a
+        modal[0, m + i] = b
+    loads = np.zeros((6, m))   # N1 … N5, N(new)
+    half = np.zeros((6, m))    # θ φ-operators at θ = ½ (rows 2j, 2j+1)
+    full = np.zeros((6, m))
+    prop_half = np.zeros((3, m))
+    prop_full = np.zeros((3, m))
+    weights = np.zeros((10, m))
+    dense_phi = np.zeros((6, m))
+    dense_prop = np.zeros((3, m))
+    y_out = np.zeros((t_out.size, n))
+    y_new = np.zeros((1, n))
+    y_old = np.zeros((1, n))
+    error_modal = np.zeros((1, 2 * m))
+    error_physical = np.zeros((1, n))
+    _load(t0, modal, 0, loads, 0, system, split, work, physical, derivative, accel)
+    for i in range(n):
+        y_old[0, i] = y0[i]
+    evaluations = 1
+    h = h_start
+    if h <= 0.0:
+        h = min(1e-3 * (t_end - t0), max_step)
+        if fixed_step > 0.0:
+            h = fixed_step
+    t = t0
+    out_i = 0
+    while out_i < t_out.size and t_out[out_i] <= t0:
+        for i in range(n):
+            y_out[out_i, i] = y0[i]
+        out_i += 1
+    steps = 0
+    rejected = 0
+    status = STATUS_OK
+    previous_rejected = rejected_before
+    while t < t_end:
+        if steps >= max_steps:
+            status = STATUS_CHUNK
+            break
+        if h < 1e-14 * max(1.0, abs(t)):
+            status = STATUS_STEP
+            break
+        h = min(h, max_step)
+        if t + h > t_end:
+            h = t_end - t
+        _step_coefficients(h, 0.5, omega, half, prop_half)
+        _step_coefficients(h, 1.0, omega, full, prop_full)
+        # φ_j(½hL) = 2^j θ^j φ_j(θhL) at θ = ½: rows of ``half`` carry θ^j
+        _propagate(modal, 0, prop_half, 0, modal, 3)
+        _propagate(modal, 0, prop_full, 0, modal, 4)
+        # stage 2: a21 = ½φ1(½Z)
+        for k in range(m):
+            weights[0, k] = half[0, k]
+            weights[1, k] = half[1, k]
+        for col in range(2 * m):
+            modal[1, col] = modal[3, col]
+        _add_load(modal, 1, weights[:2], loads[:1], h)
+        _load(t + 0.5 * h, modal, 1, loads, 1, system, split, work, physical, derivative,
+              accel)
+        # stage 3: a31 = ½φ1(½Z) − φ2(½Z), a32 = φ2(½Z)   (φ2(½Z) = 4·half[θ²φ2 rows])
+        for r in range(2):
+            for k in range(m):
+                p2 = 4.0 * half[2 + r, k]
+                weights[r, k] = half[r, k] - p2
+                weights[2 + r, k] = p2
+        for col in range(2 * m):
+            modal[1, col] = modal[3, col]
+        _add_load(modal, 1, weights[:4], loads[:2], h)
+        _load(t + 0.5 * h, modal, 1, loads, 2, system, split, work, physical, derivative,
+              accel)
+        # stage 4: a41 = φ1(Z) − 2φ2(Z), a42 = a43 = φ2(Z)
+        for r in range(2):
+            for k in range(m):
+                weights[r, k] = full[r, k] - 2.0 * full[2 + r, k]
+                weights[2 + r, k] = full[2 + r, k]
+                weights[4 + r, k] = full[2 + r, k]
+        for col in range(2 * m):
+            modal[1, col] = modal[4, col]
+        _add_load(modal, 1, weights[:6], loads[:3], h)
+        _load(t + h, modal, 1, loads, 3, system, split, work, physical, derivative, accel)
+        # stage 5: a52 = a53 = ½φ2(½Z) − φ3(Z) + ¼φ2(Z) − ½φ3(½Z), a54 = ¼φ2(½Z) − a52,
+        # a51 = ½φ1(½Z) − 2a52 − a54
+        for r in range(2):
+            for k in range(m):
+                p2h = 4.0 * half[2 + r, k]
+                p3h = 8.0 * half[4 + r, k]
+                a52 = 0.5 * p2h - full[4 + r, k] + 0.25 * full[2 + r, k] - 0.5 * p3h
+                a54 = 0.25 * p2h - a52
+                weights[r, k] = half[r, k] - 2.0 * a52 - a54
+                weights[2 + r, k] = a52
+                weights[4 + r, k] = a52
+                weights[6 + r, k] = a54
+        for col in range(2 * m):
+            modal[1, col] = modal[3, col]
+        _add_load(modal, 1, weights[:8], loads[:4], h)
+        _load(t + 0.5 * h, modal, 1, loads, 4, system, split, work, physical, derivative,
+              accel)
+        # result: b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3 (at Z), i.e. the
+        # three-node quadrature on N1, N5 (c = ½) and N4 (c = 1)
+        for col in range(2 * m):
+            modal[2, col] = modal[4, col]
+        for r in range(2):
+            for k in range(m):
+                p1, p2, p3 = full[r, k], full[2 + r, k], full[4 + r, k]
+                b1 = p1 - 3.0 * p2 + 4.0 * p3
+                b4 = -p2 + 4.0 * p3
+                b5 = 4.0 * p2 - 8.0 * p3
+                g = h * (b1 * loads[0, k] + b4 * loads[3, k] + b5 * loads[4, k])
+                modal[2, r * m + k] += g
+                # the embedded third-order result takes the mean of stages 2 and 3 for N5
+                error_modal[0, r * m + k] = h * b5 * (
+                    loads[4, k] - 0.5 * (loads[1, k] + loads[2, k]))
+        _load(t + h, modal, 2, loads, 5, system, split, work, physical, derivative, accel)
+        evaluations += 5
+        if lean[0] != 0:
+            _to_physical(modal, 2, split, y_new, 0)
+            for i in range(n):
+                physical[i] = y_new[0, i]
+        _to_physical(error_modal, 0, split, error_physical, 0)
+        for i in range(n):
+            y_new[0, i] = physical[i]
+        error = 0.0
+        finite = True
+        for i in range(n):
+            if not np.isfinite(y_new[0, i]):
+                finite = False
+            sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
+            error += (error_physical[0, i] / sc) ** 2
+        error = np.sqrt(error / n)
+        if not finite:
+            status = STATUS_NONFINITE
+            break
+        if not np.isfinite(error):
+            error = 1e10
+        if fixed_step > 0.0:
+            error = 0.5
+        if error >= 1.0:
+            h *= max(0.2, 0.9 * error ** (-0.25))
+            rejected += 1
+            previous_rejected = True
+            continue
+        t_new = t + h
+        while out_i < t_out.size and t_out[out_i] <= t_new:
+            theta = (t_out[out_i] - t) / h
+            _step_coefficients(h, theta, omega, dense_phi, dense_prop)
+            _propagate(modal, 0, dense_prop, 0, modal, 1)
+            for r in range(2):
+                for k in range(m):
+                    p1, p2, p3 = (dense_phi[r, k], dense_phi[2 + r, k],
+                                  dense_phi[4 + r, k])
+                    g = h * ((p1 - 3.0 * p2 + 4.0 * p3) * loads[0, k]
+                             + (-p2 + 4.0 * p3) * loads[3, k]
+                             + (4.0 * p2 - 8.0 * p3) * loads[4, k])
+                    modal[1, r * m + k] += g
+            _to_physical(modal, 1, split, y_out, out_i)
+            out_i += 1
+        factor = 5.0 if error == 0.0 else min(5.0, 0.9 * error ** (-0.25))
+        if previous_rejected:
+            factor = min(1.0, factor)
+        previous_rejected = False
+        t = t_new
+        for col in range(2 * m):
+            modal[0, col] = modal[2, col]
+        for k in range(m):
+            loads[0, k] = loads[5, k]
+        for i in range(n):
+            y_old[0, i] = y_new[0, i]
+        h = fixed_step if fixed_step > 0.0 else h * factor
+        steps += 1
+        deflection = 0.0
+        for k in range(m):
+            deflection += tip[k] * modal[0, k]
+        if abs(deflection) > bound:
+            status = STATUS_BOUND
+            break
+    return (y_out, out_i, status, t, steps, rejected, evaluations, y_old[0].copy(), h,
+            previous_rejected)
+
+
+def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
+               foam: float = 1.0) -> ModalSplit:
+    """The split about the structure at rest for a maneuver's state layout.
+
+    The physical state is ``(θ, θ̇)`` for a free hub, then ``(q1, u1)`` in the full model,
+    then ``(q2, u2)`` (the layout of :mod:`amm.kernels`); the generalized coordinates are
+    ``(θ, q1, q2)`` with the hub's row of ``M0`` = (J, 0, V2) and ``K0`` = diag(0, K1, K2)
+    (docs/theory/time-integration.md).
+
+    Parameters
+    ----------
+    matrices : ModalMatrices
+        With the axial matrices when ``full``.
+    full, free : bool
+        Axial field integrated; hub free (torque) rather than prescribed.
+    tip2 : ndarray
+        Bending shapes at the tip, φ2(L) (m per unit q2).
+    foam : float
+        1 for FOAM (foreshortening kept), 0 for TLAM: the simplified model's lean path
+        evaluates N itself and needs it.
+    """
+    m = matrices
+    n = m.modes
+    n1 = n if full else 0
+    hub = 1 if free else 0
+    size = hub + n1 + n
+    mass = np.zeros((size, size))
+    stiffness = np.zeros((size, size))
+    positions = np.zeros(size, dtype=np.int64)
+    velocities = np.zeros(size, dtype=np.int64)
+    offset = 2 if free else 0
+    if free:
+        mass[0, 0] = m.rigid_inertia
+        mass[0, hub + n1:] = m.V2
+        mass[hub + n1:, 0] = m.V2
+        positions[0], velocities[0] = 0, 1
+    if full:
+        block = slice(hub, hub + n1)
+        mass[block, block] = m.M1
+        stiffness[block, block] = m.K1
+        positions[block] = offset + np.arange(n)
+        velocities[block] = offset + n + np.arange(n)
+    block = slice(hub + n1, size)
+    mass[block, block] = m.M2
+    stiffness[block, block] = m.K2
+    positions[block] = offset + 2 * n1 + np.arange(n)
+    velocities[block] = offset + 2 * n1 + n + np.arange(n)
+    tip = np.zeros(size)
+    tip[block] = tip2
+    split = modal_split(mass, stiffness, positions, velocities, tip)
+    if full:
+        return split
+    psi_q = split.psi[block]
+    spin = psi_q.T @ (m.M2_spin - foam * m.D) @ psi_q
+    hub_row = split.psi[0] if free else None
+    hub_load = None if free else psi_q.T @ m.V2
+    return ModalSplit(split.mu, split.psi, split.to_modal, split.positions, split.velocities,
+                      split.tip, spin, hub_row, hub_load)

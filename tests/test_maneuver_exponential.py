@@ -1,0 +1,123 @@
+"""The exponential integrator of the maneuvers (amm.exponential): φ-functions, order, the
+lean modal load against the kernel path, agreement with DOP853 and the invariants."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import amm
+from amm import exponential
+from amm.maneuvers import SpinUp, TorqueSlew
+from amm.simulation import _prepare, simulate
+
+SAT = amm.PAPER_SATELLITE
+SLEW = TorqueSlew(300.0, 15.0)
+
+
+def _series(s: float, m: int, terms: int = 60) -> float:
+    return math.fsum((-s * s) ** p / math.factorial(2 * p + m) for p in range(terms))
+
+
+@pytest.mark.parametrize("s", [0.0, 1e-9, 0.3, 0.49999, 0.50001, 1.0, 2.5])
+def test_oscillator_coefficients_are_the_series(s):
+    # both branches (series below 0.5, closed form with the recursion above) against the
+    # defining series summed exactly; cancellation in the recursion costs < 1e-12 relative
+    c = exponential.oscillator_coefficients(s)
+    for m in range(6):
+        assert c[m] == pytest.approx(_series(s, m), rel=1e-12, abs=1e-15)
+
+
+def _tip_error(reference, trajectory) -> float:
+    return float(np.max(np.abs(trajectory.tip_deflection_m - reference.tip_deflection_m)))
+
+
+def test_fourth_order_with_fixed_steps():
+    reference = simulate(SAT, SLEW, "foam", 10.0, modes=5, samples=41, rtol=1e-12, atol=1e-14)
+    errors = [_tip_error(reference, simulate(SAT, SLEW, "foam", 10.0, modes=5, samples=41,
+                                             method="exponential", fixed_step_s=h))
+              for h in (0.025, 0.0125, 0.00625)]
+    orders = np.log2(np.array(errors[:-1]) / np.array(errors[1:]))
+    # measured 3.84 and 3.98 (the samples fall inside steps: the third-order dense output is
+    # not what limits it here); a second-order error anywhere would show as <= 2.5
+    assert np.all(orders > 3.5) and np.all(orders < 4.5), orders
+
+
+def test_step_not_bound_by_the_fastest_mode():
+    # n = 40 reaches ~8500 rad/s: DOP853's stability caps its step at 5.6e-4 s, while here a
+    # fixed 0.0125 s step (hω ≈ 100) is as accurate as for n = 5 (measured 6e-9 m at both)
+    errors = {}
+    for modes in (5, 40):
+        reference = simulate(SAT, SLEW, "foam", 10.0, modes=modes, samples=41, rtol=1e-12,
+                             atol=1e-14)
+        trajectory = simulate(SAT, SLEW, "foam", 10.0, modes=modes, samples=41,
+                              method="exponential", fixed_step_s=0.0125)
+        errors[modes] = _tip_error(reference, trajectory)
+    assert errors[40] < 3 * errors[5] + 1e-10 and errors[40] < 5e-8, errors
+
+
+@pytest.mark.parametrize("maneuver", [SLEW, SpinUp(1.0, 15.0)], ids=["free", "prescribed"])
+def test_lean_load_equals_the_kernel_path(maneuver):
+    # the simplified model's N, written out in modal coordinates, against the same N through
+    # amm.kernels.rhs and the transforms: the two paths differ by round-off only
+    prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", exponential=True)
+    lean = prepared.split
+    general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8],
+                          np.zeros(1, dtype=np.int64))
+    t_out = np.linspace(0.0, 12.0, 25)
+    results = []
+    for split in (lean, general):
+        out = exponential.integrate(np.zeros(prepared.n_state), 0.0, 12.0, t_out, 1e-9, 1e-11,
+                                    100000, prepared.tip_check, prepared.i2, 1e3, system,
+                                    split, 0.0, prepared.max_step_s, 0.0, False)
+        results.append(out)
+    assert results[0][4] == results[1][4]  # same steps
+    scale = np.max(np.abs(results[1][0]))
+    assert np.max(np.abs(results[0][0] - results[1][0])) <= 1e-10 * scale
+
+
+@pytest.mark.parametrize("full,modes,maneuver,t_end,bound", [
+    (False, 5, SLEW, 40.0, 1e-6), (True, 5, SLEW, 40.0, 1e-6),
+    (False, 40, SLEW, 40.0, 1e-6), (False, 5, SpinUp(1.0, 15.0), 30.0, 1e-7),
+    (True, 5, SpinUp(1.0, 15.0), 30.0, 1e-7)])
+def test_agrees_with_dop853(full, modes, maneuver, t_end, bound):
+    # rtol 1e-8; measured tip errors: slew 1.6e-7 (n = 5), 1.8e-7 (full), 2.2e-7 (n = 40);
+    # spin-up 1.1e-8 and 1.5e-8 (the bounds leave a factor 5-7 for other platforms)
+    reference = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
+                         rtol=1e-11, atol=1e-13)
+    trajectory = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
+                          method="exponential")
+    assert trajectory.status == "ok"
+    assert _tip_error(reference, trajectory) < bound
+    if full:
+        # the axial coordinates are O(1e-5 m): held to the absolute tolerance (atol 1e-10;
+        # measured 5e-11 m on the slew)
+        assert np.max(np.abs(trajectory.q1 - reference.q1)) < 1e-9
+
+
+def test_energy_and_momentum_kept_while_coasting():
+    # after T the hub is torque free: T + U and the angular momentum are invariants of the
+    # equations; their drift measures the integrator (DOP853 at rtol 1e-10 drifts ~1e-9)
+    trajectory = simulate(SAT, SLEW, "foam", 40.0, modes=5, samples=401, rtol=1e-10,
+                          atol=1e-12, method="exponential")
+    coast = trajectory.t_s > 15.5
+    energy = trajectory.energy_j[coast]
+    momentum = trajectory.momentum_kg_m2_s
+    assert np.ptp(energy) < 1e-7 * np.max(np.abs(energy))
+    # the net momentum after a full sine period is ~0: measure against its peak
+    assert np.ptp(momentum[coast]) < 1e-7 * np.max(np.abs(momentum))
+
+
+def test_divergence_is_reported():
+    # TLAM spun past its critical speed (~1.9 rad/s) diverges: stopped with the bound
+    trajectory = simulate(SAT, SpinUp(4.0, 15.0), "tlam", 60.0, modes=5, method="exponential")
+    assert trajectory.status == "diverged"
+    assert "tip deflection exceeded" in trajectory.stop_reason
+
+
+def test_quasi_static_axial_is_refused():
+    with pytest.raises(ValueError, match="axial='dynamic'"):
+        simulate(SAT, SLEW, "foam", 1.0, full=True, axial="quasi-static",
+                 method="exponential")
