@@ -48,6 +48,10 @@ _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.bool
     nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
 _SERIES_BELOW = 0.5
 _FACTORIAL = np.array([1.0, 1.0, 2.0, 6.0, 24.0, 120.0])
+_SERIES_TERMS = 8
+# c_m = (1/m!) Σ_p Π_{i<=p} x/((2i + m − 1)(2i + m)): the ratio of term p to term p − 1
+_SERIES_RATIO = np.array([[1.0 / ((2 * p + m - 1) * (2 * p + m)) for p in range(1, 9)]
+                          for m in range(6)])
 
 
 class ModalSplit:
@@ -128,14 +132,13 @@ def _coefficients(s, c):
     """c[m] = Σ_p (−s²)^p / (2p + m)!, m = 0…5: φ_j(τL) = c_j I + c_{j+1} τL for L the
     oscillator block [[0, 1], [−ω², 0]] and s = ωτ."""
     if s < _SERIES_BELOW:
+        # s² < 1/4: eight terms reach round-off (the ninth is < 0.25⁸/16! ~ 7e-19)
         x = -s * s
         for m in range(6):
-            term = 1.0 / _FACTORIAL[m]
-            acc = term
-            for p in range(1, 12):
-                term *= x / ((2 * p + m - 1) * (2 * p + m))
-                acc += term
-            c[m] = acc
+            acc = 1.0
+            for p in range(_SERIES_TERMS, 0, -1):
+                acc = 1.0 + x * _SERIES_RATIO[m, p - 1] * acc
+            c[m] = acc / _FACTORIAL[m]
         return
     s2 = s * s
     c[0] = np.cos(s)
@@ -156,12 +159,12 @@ def _call_coefficients(s, c):
     _coefficients(s, c)
 
 
-@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT), cache=True, no_cpython_wrapper=True)
-def _step_coefficients(h, theta, omega, phi, prop):
+@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC), cache=True, no_cpython_wrapper=True)
+def _step_coefficients(h, theta, omega, phi, prop, c):
     """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
     position coefficient, row 2j+1 the velocity one, for j = 0…2 the operators
-    θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh)."""
-    c = np.empty(6)
+    θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh); ``c`` is
+    scratch of six."""
     tau = theta * h
     for k in range(omega.size):
         _coefficients(omega[k] * tau, c)
@@ -175,8 +178,25 @@ def _step_coefficients(h, theta, omega, phi, prop):
         prop[2, k] = omega[k] * omega[k] * tau * c[1]
 
 
-@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC),
-         cache=True, no_cpython_wrapper=True)
+@nb.njit(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC), cache=True,
+         no_cpython_wrapper=True)
+def _spin_product(spin, modal, row, w):
+    """w = S̃ξ and (ξ·w, ξ̇·w) for modal[row] = (ξ, ξ̇). Compiled on its own, where LLVM
+    vectorizes the product (inlined into the integrator it ran ~3× slower at n = 40)."""
+    m = w.size
+    s = 0.0
+    c = 0.0
+    for i in range(m):
+        acc = 0.0
+        for j in range(m):
+            acc += spin[i, j] * modal[row, j]
+        w[i] = acc
+        s += modal[row, i] * acc
+        c += modal[row, m + i] * acc
+    return s, c
+
+
+@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
     """N of the simplified model in the rest modes, one m × m product (docs/theory/
     time-integration.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
@@ -189,15 +209,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
         rate = 0.0
         for k in range(m):
             rate += hub_row[k] * modal[row, m + k]
-    s = 0.0
-    c = 0.0
-    for i in range(m):
-        acc = 0.0
-        for j in range(m):
-            acc += spin[i, j] * modal[row, j]
-        w[i] = acc
-        s += modal[row, i] * acc
-        c += modal[row, m + i] * acc
+    s, c = _spin_product(spin, modal, row, w)
     w2 = rate * rate
     if free:
         f0 = third - 2.0 * rate * c
@@ -215,16 +227,16 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
 
-@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, nb.types.Tuple(SYSTEM_TYPES),
-                 nb.types.Tuple(SPLIT_TYPES), _MAT, _VEC, _VEC, _VEC),
-         cache=True, no_cpython_wrapper=True)
-def _load(t, modal, row, loads, out_row, system, split, work, physical, derivative, accel):
-    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇); ``physical`` gets the state
-    (not on the lean path)."""
-    mu, psi, to_modal, positions, velocities, _, spin, hub_row, hub_load, lean = split
-    ints, reals, ops, vecs = system
+# inlined at its one call site in the integrator: passing the two tuples to a separately
+# compiled function cost ~190 ns per call (measured: 290 ns per lean load against 100 ns
+# with the arrays unpacked)
+@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
+def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
+          positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
+          accel):
+    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
     m = mu.size
-    if lean[0] != 0:
+    if lean:
         _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
                    accel)
         return
@@ -248,33 +260,11 @@ def _load(t, modal, row, loads, out_row, system, split, work, physical, derivati
         loads[out_row, i] = acc
 
 
-@nb.njit(nb.void(_MAT, _I, _MAT, _I, _MAT, _I), cache=True, no_cpython_wrapper=True)
-def _propagate(modal, src, prop, prow, out, dst):
-    """out[dst] = E(τ) modal[src] with prop rows (c0, τc1, μτc1) starting at prow."""
-    m = modal.shape[1] // 2
-    for k in range(m):
-        a = modal[src, k]
-        b = modal[src, m + k]
-        out[dst, k] = prop[prow, k] * a + prop[prow + 1, k] * b
-        out[dst, m + k] = prop[prow, k] * b - prop[prow + 2, k] * a
-
-
-@nb.njit(nb.void(_MAT, _I, _MAT, _MAT, _F), cache=True, no_cpython_wrapper=True)
-def _add_load(modal, row, weights, loads, h):
-    """modal[row] += h Σ_j (weights rows (2j, 2j+1)) ∘ loads[j] (position, velocity parts)."""
-    m = loads.shape[1]
-    for j in range(loads.shape[0]):
-        for k in range(m):
-            g = h * loads[j, k]
-            modal[row, k] += weights[2 * j, k] * g
-            modal[row, m + k] += weights[2 * j + 1, k] * g
-
-
-@nb.njit(nb.void(_MAT, _I, nb.types.Tuple(SPLIT_TYPES), _MAT, _I), cache=True,
+@nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
          no_cpython_wrapper=True)
-def _to_physical(modal, row, split, out, out_row):
-    mu, psi, _, positions, velocities, _, _, _, _, _ = split
-    m = mu.size
+def _to_physical(modal, row, psi, positions, velocities, out, out_row):
+    """out[out_row] = the physical state of modal[row] (x = Ψξ, ẋ = Ψξ̇)."""
+    m = psi.shape[0]
     for i in range(m):
         x = 0.0
         v = 0.0
@@ -283,6 +273,47 @@ def _to_physical(modal, row, split, out, out_row):
             v += psi[i, j] * modal[row, m + j]
         out[out_row, positions[i]] = x
         out[out_row, velocities[i]] = v
+
+
+_STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0])   # stages 2–5, then the result
+_STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1])       # E(½h) or E(h)
+
+
+@nb.njit(nb.void(_F, _VEC, _MAT, _MAT, nb.float64[:, :, :, ::1], nb.float64[:, :, ::1],
+                 _VEC), cache=True, no_cpython_wrapper=True)
+def _tableau(h, omega, half, full, table, prop, scratch):
+    """The step's coefficients per mode: ``table[s, j, 0|1]`` the position and velocity
+    weights of load j in stage s + 2 (s = 4: the result), ``prop[0|1]`` E(½h) and E(h).
+
+    Hochbruck & Ostermann's method (docs/theory/time-integration.md), with
+    φ_{j,½} = φ_j(½hL) and φ_j = φ_j(hL):
+    a21 = ½φ1,½; a31 = ½φ1,½ − φ2,½, a32 = φ2,½; a41 = φ1 − 2φ2, a42 = a43 = φ2;
+    a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;
+    b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3.
+    """
+    _step_coefficients(h, 0.5, omega, half, prop[0], scratch)
+    _step_coefficients(h, 1.0, omega, full, prop[1], scratch)
+    table[:] = 0.0
+    for r in range(2):
+        for k in range(omega.size):
+            # rows of ``half`` hold θ^j φ_j(θhL) at θ = ½, so φ_j(½hL) = 2^j × row j
+            p1h, p2h, p3h = 2.0 * half[r, k], 4.0 * half[2 + r, k], 8.0 * half[4 + r, k]
+            p1, p2, p3 = full[r, k], full[2 + r, k], full[4 + r, k]
+            table[0, 0, r, k] = 0.5 * p1h
+            table[1, 0, r, k] = 0.5 * p1h - p2h
+            table[1, 1, r, k] = p2h
+            table[2, 0, r, k] = p1 - 2.0 * p2
+            table[2, 1, r, k] = p2
+            table[2, 2, r, k] = p2
+            a52 = 0.5 * p2h - p3 + 0.25 * p2 - 0.5 * p3h
+            a54 = 0.25 * p2h - a52
+            table[3, 0, r, k] = 0.5 * p1h - 2.0 * a52 - a54
+            table[3, 1, r, k] = a52
+            table[3, 2, r, k] = a52
+            table[3, 3, r, k] = a54
+            table[4, 0, r, k] = p1 - 3.0 * p2 + 4.0 * p3
+            table[4, 3, r, k] = -p2 + 4.0 * p3
+            table[4, 4, r, k] = 4.0 * p2 - 8.0 * p3
 
 
 @nb.njit(_INTEGRATE_SIG, cache=True)
@@ -295,16 +326,18 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
     ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike.
     """
-    mu, psi, to_modal, positions, velocities, tip, _, _, _, lean = split
+    mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, lean_flag = split
+    ints, reals, ops, vecs = system
+    lean = lean_flag[0] != 0
     m = mu.size
     n = y0.size
     omega = np.sqrt(mu)
-    work = np.zeros((WORK_ROWS, system[0][5]))
+    work = np.zeros((WORK_ROWS, ints[5]))
     physical = np.zeros(n)
     derivative = np.zeros(n)
     accel = np.zeros(m)
-    # rows: 0 accepted state, 1 stage, 2 new state, 3 propagated half step, 4 full step
-    modal = np.zeros((5, 2 * m))
+    # rows: 0 accepted state, 1 stage, 2 new state
+    modal = np.zeros((3, 2 * m))
     for i in range(m):
         a = 0.0
         b = 0.0
@@ -314,22 +347,21 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         modal[0, i] = a
         modal[0, m + i] = b
     loads = np.zeros((6, m))   # N1 … N5, N(new)
-    half = np.zeros((6, m))    # θ φ-operators at θ = ½ (rows 2j, 2j+1)
+    half = np.zeros((6, m))
     full = np.zeros((6, m))
-    prop_half = np.zeros((3, m))
-    prop_full = np.zeros((3, m))
-    weights = np.zeros((10, m))
+    table = np.zeros((5, 5, 2, m))
+    prop = np.zeros((2, 3, m))
     dense_phi = np.zeros((6, m))
     dense_prop = np.zeros((3, m))
+    scratch = np.zeros(6)
+    h_coefficients = -1.0
     y_out = np.zeros((t_out.size, n))
     y_new = np.zeros((1, n))
     y_old = np.zeros((1, n))
     error_modal = np.zeros((1, 2 * m))
     error_physical = np.zeros((1, n))
-    _load(t0, modal, 0, loads, 0, system, split, work, physical, derivative, accel)
     for i in range(n):
         y_old[0, i] = y0[i]
-    evaluations = 1
     h = h_start
     if h <= 0.0:
         h = min(1e-3 * (t_end - t0), max_step)
@@ -343,94 +375,61 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         out_i += 1
     steps = 0
     rejected = 0
+    evaluations = 0
     status = STATUS_OK
     previous_rejected = rejected_before
-    while t < t_end:
-        if steps >= max_steps:
-            status = STATUS_CHUNK
-            break
-        if h < 1e-14 * max(1.0, abs(t)):
-            status = STATUS_STEP
-            break
-        h = min(h, max_step)
-        if t + h > t_end:
-            h = t_end - t
-        _step_coefficients(h, 0.5, omega, half, prop_half)
-        _step_coefficients(h, 1.0, omega, full, prop_full)
-        # φ_j(½hL) = 2^j θ^j φ_j(θhL) at θ = ½: rows of ``half`` carry θ^j
-        _propagate(modal, 0, prop_half, 0, modal, 3)
-        _propagate(modal, 0, prop_full, 0, modal, 4)
-        # stage 2: a21 = ½φ1(½Z)
-        for k in range(m):
-            weights[0, k] = half[0, k]
-            weights[1, k] = half[1, k]
-        for col in range(2 * m):
-            modal[1, col] = modal[3, col]
-        _add_load(modal, 1, weights[:2], loads[:1], h)
-        _load(t + 0.5 * h, modal, 1, loads, 1, system, split, work, physical, derivative,
-              accel)
-        # stage 3: a31 = ½φ1(½Z) − φ2(½Z), a32 = φ2(½Z)   (φ2(½Z) = 4·half[θ²φ2 rows])
+    # s = −1 evaluates N1 at the start; s = 0…3 the stages 2–5; s = 4 the result and N there
+    # (the next step's N1): one call site, so the load is compiled once
+    s = -1
+    while True:
+        if s == 0:
+            if t >= t_end:
+                break
+            if steps >= max_steps:
+                status = STATUS_CHUNK
+                break
+            if h < 1e-14 * max(1.0, abs(t)):
+                status = STATUS_STEP
+                break
+            h = min(h, max_step)
+            if t + h > t_end:
+                h = t_end - t
+            if h != h_coefficients:
+                # a step of the same size (fixed steps, the cap) reuses them
+                _tableau(h, omega, half, full, table, prop, scratch)
+                h_coefficients = h
+        row = 0
+        t_load = t0
+        if s >= 0:
+            row = 1 if s < 4 else 2
+            t_load = t + _STAGE_TIME[s] * h
+            p = _STAGE_PROPAGATOR[s]
+            for k in range(m):
+                a = modal[0, k]
+                b = modal[0, m + k]
+                x = prop[p, 0, k] * a + prop[p, 1, k] * b
+                v = prop[p, 0, k] * b - prop[p, 2, k] * a
+                for j in range(s + 1):
+                    g = h * loads[j, k]
+                    x += table[s, j, 0, k] * g
+                    v += table[s, j, 1, k] * g
+                modal[row, k] = x
+                modal[row, m + k] = v
+        _load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi, to_modal,
+              positions, velocities, spin, hub_row, hub_load, lean, work, physical,
+              derivative, accel)
+        evaluations += 1
+        if s < 4:
+            s += 1
+            continue
+        s = 0
+        # the embedded third-order result takes the mean of stages 2 and 3 for N5
         for r in range(2):
             for k in range(m):
-                p2 = 4.0 * half[2 + r, k]
-                weights[r, k] = half[r, k] - p2
-                weights[2 + r, k] = p2
-        for col in range(2 * m):
-            modal[1, col] = modal[3, col]
-        _add_load(modal, 1, weights[:4], loads[:2], h)
-        _load(t + 0.5 * h, modal, 1, loads, 2, system, split, work, physical, derivative,
-              accel)
-        # stage 4: a41 = φ1(Z) − 2φ2(Z), a42 = a43 = φ2(Z)
-        for r in range(2):
-            for k in range(m):
-                weights[r, k] = full[r, k] - 2.0 * full[2 + r, k]
-                weights[2 + r, k] = full[2 + r, k]
-                weights[4 + r, k] = full[2 + r, k]
-        for col in range(2 * m):
-            modal[1, col] = modal[4, col]
-        _add_load(modal, 1, weights[:6], loads[:3], h)
-        _load(t + h, modal, 1, loads, 3, system, split, work, physical, derivative, accel)
-        # stage 5: a52 = a53 = ½φ2(½Z) − φ3(Z) + ¼φ2(Z) − ½φ3(½Z), a54 = ¼φ2(½Z) − a52,
-        # a51 = ½φ1(½Z) − 2a52 − a54
-        for r in range(2):
-            for k in range(m):
-                p2h = 4.0 * half[2 + r, k]
-                p3h = 8.0 * half[4 + r, k]
-                a52 = 0.5 * p2h - full[4 + r, k] + 0.25 * full[2 + r, k] - 0.5 * p3h
-                a54 = 0.25 * p2h - a52
-                weights[r, k] = half[r, k] - 2.0 * a52 - a54
-                weights[2 + r, k] = a52
-                weights[4 + r, k] = a52
-                weights[6 + r, k] = a54
-        for col in range(2 * m):
-            modal[1, col] = modal[3, col]
-        _add_load(modal, 1, weights[:8], loads[:4], h)
-        _load(t + 0.5 * h, modal, 1, loads, 4, system, split, work, physical, derivative,
-              accel)
-        # result: b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3 (at Z), i.e. the
-        # three-node quadrature on N1, N5 (c = ½) and N4 (c = 1)
-        for col in range(2 * m):
-            modal[2, col] = modal[4, col]
-        for r in range(2):
-            for k in range(m):
-                p1, p2, p3 = full[r, k], full[2 + r, k], full[4 + r, k]
-                b1 = p1 - 3.0 * p2 + 4.0 * p3
-                b4 = -p2 + 4.0 * p3
-                b5 = 4.0 * p2 - 8.0 * p3
-                g = h * (b1 * loads[0, k] + b4 * loads[3, k] + b5 * loads[4, k])
-                modal[2, r * m + k] += g
-                # the embedded third-order result takes the mean of stages 2 and 3 for N5
-                error_modal[0, r * m + k] = h * b5 * (
+                error_modal[0, r * m + k] = h * table[4, 4, r, k] * (
                     loads[4, k] - 0.5 * (loads[1, k] + loads[2, k]))
-        _load(t + h, modal, 2, loads, 5, system, split, work, physical, derivative, accel)
-        evaluations += 5
-        if lean[0] != 0:
-            _to_physical(modal, 2, split, y_new, 0)
-            for i in range(n):
-                physical[i] = y_new[0, i]
-        _to_physical(error_modal, 0, split, error_physical, 0)
-        for i in range(n):
-            y_new[0, i] = physical[i]
+        _to_physical(modal, 2, psi, positions, velocities, y_new, 0)
+        _to_physical(error_modal, 0, psi, positions, velocities, error_physical, 0)
         error = 0.0
         finite = True
         for i in range(n):
@@ -453,18 +452,27 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             continue
         t_new = t + h
         while out_i < t_out.size and t_out[out_i] <= t_new:
+            # the same quadrature over [t, t + θh]: third order, the step's result at θ = 1
             theta = (t_out[out_i] - t) / h
-            _step_coefficients(h, theta, omega, dense_phi, dense_prop)
-            _propagate(modal, 0, dense_prop, 0, modal, 1)
-            for r in range(2):
-                for k in range(m):
+            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch)
+            for k in range(m):
+                a = modal[0, k]
+                b = modal[0, m + k]
+                x = dense_prop[0, k] * a + dense_prop[1, k] * b
+                v = dense_prop[0, k] * b - dense_prop[2, k] * a
+                for r in range(2):
                     p1, p2, p3 = (dense_phi[r, k], dense_phi[2 + r, k],
                                   dense_phi[4 + r, k])
                     g = h * ((p1 - 3.0 * p2 + 4.0 * p3) * loads[0, k]
                              + (-p2 + 4.0 * p3) * loads[3, k]
                              + (4.0 * p2 - 8.0 * p3) * loads[4, k])
-                    modal[1, r * m + k] += g
-            _to_physical(modal, 1, split, y_out, out_i)
+                    if r == 0:
+                        x += g
+                    else:
+                        v += g
+                modal[1, k] = x
+                modal[1, m + k] = v
+            _to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
             out_i += 1
         factor = 5.0 if error == 0.0 else min(5.0, 0.9 * error ** (-0.25))
         if previous_rejected:
