@@ -391,7 +391,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             if h < 1e-14 * max(1.0, abs(t)):
                 status = STATUS_STEP
                 break
-            h = min(h, max_step)
+            if fixed_step <= 0.0:
+                # the cap is an accuracy device (see amm.simulation): fixed steps are as asked
+                h = min(h, max_step)
             if t + h > t_end:
                 h = t_end - t
             if h != h_coefficients:

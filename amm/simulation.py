@@ -1,28 +1,32 @@
 """Time-domain maneuvers of the hub–beam satellite: FOAM or TLAM, simplified or full.
 
-Three integrators (docs/theory/time-integration.md):
+Four integrators (docs/theory/time-integration.md), chosen by ``method``:
 
-- ``method="compiled"`` (default): the whole adaptive DOP853 loop compiled with numba
-  (:mod:`amm.compiled`), in chunks of ~10 ms so that Ctrl-C is answered.
-- ``method="scipy"``: ``scipy.integrate.solve_ivp`` with DOP853 on a straightforward numpy
+- ``"compiled"``: the whole adaptive DOP853 loop compiled with numba (:mod:`amm.compiled`),
+  in chunks of ~10 ms so that Ctrl-C is answered.
+- ``"exponential"``: an exponential Runge–Kutta method (:mod:`amm.exponential`) that solves
+  the oscillators of the structure at rest exactly and steps only the nonlinear rest, so
+  its step is set by accuracy, not by the stability of the fastest mode.
+- ``"scipy"``: ``scipy.integrate.solve_ivp`` with DOP853 on a straightforward numpy
   right-hand side built from :class:`amm.equations.EquationsOfMotion` (mass matrix, forces,
   ``np.linalg.solve``). It is the reference the compiled path is tested against.
-- ``method="residual"``: the compiled DOP853 on the bending modes below a cutoff, the higher
+- ``"residual"``: the compiled DOP853 on the bending modes below a cutoff, the higher
   ones held quasi-static (simplified model; accuracy set by the cutoff).
 
-Each run is split at the end of the maneuver (t_f or T), where the profile has a kink in a
-higher derivative, so that neither integrator steps across it.
+The default ``"auto"`` takes DOP853 while the highest elastic frequency is below 300 rad/s
+(the paper's five modes) and the exponential method above, where DOP853 is bound by its
+stability limit: many modes, and the full model, whose axial modes are hundreds to thousands
+of rad/s. Forced onto DOP853 (``method="compiled"``), the full model has its step capped
+below the stability limit of the highest axial mode, which stops the error control from
+thrashing there; it costs ~30× the simplified model. The alternative
+``axial="quasi-static"`` condenses the axial field onto its centrifugal stretch
+``(K1 − θ̇²M1) q1 = θ̇² V1ᵀ`` (axial inertia, axial rate and the Coriolis/θ̈ axial loads
+neglected) at the simplified model's cost; measured against the dynamic reference it is no
+closer than the simplified model, because what the axial field does to the bending comes
+through the Coriolis coupling that a static condensation drops.
 
-The full model's axial modes are hundreds to thousands of rad/s (against 107 rad/s for the
-fifth bending mode), which bounds an explicit step by stability, not accuracy. The choice
-made here: ``axial="dynamic"`` (default for ``full=True``) integrates the axial modes with
-the step capped below DOP853's stability limit for the highest one, which stops the error
-control from thrashing there and keeps the accuracy of a tight reference; it costs ~30× the
-simplified model. The alternative ``axial="quasi-static"`` condenses the axial field onto its
-centrifugal stretch ``(K1 − θ̇²M1) q1 = θ̇² V1ᵀ`` (axial inertia, axial rate and the
-Coriolis/θ̈ axial loads neglected) at the simplified model's cost; measured against the
-dynamic reference it is no closer than the simplified model, because what the axial field
-does to the bending comes through the Coriolis coupling that a static condensation drops.
+Each run is split at the end of the maneuver (t_f or T), where the profile has a kink in a
+higher derivative, so that no integrator steps across it.
 """
 
 from __future__ import annotations
@@ -68,14 +72,15 @@ the cap the error control thrashes at the stability limit (measured on the τ0 =
 0–15 s, rtol 1e-8: 25657 steps + 6487 rejected, against 21669 steps and none with the cap;
 tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
-EXPONENTIAL_STEP_FRACTION = 0.25
-"""Exponential integrator: steps are capped at 0.25/ω1, ω1 the lowest flexible frequency of
-the structure at rest. Its oscillation carries most of N (the nonlinear terms scale with the
-deflection), which the three-node quadrature of a step must resolve; where N is small (a
-free hub coasting at low rate) the step estimate alone let steps grow to several seconds and
-the tip error to 5e-5 m on the τ0 = 300 N·m slew at rtol 1e-8. Measured there: cap 1.0 gives
-a tip error floor of ~2e-6 m, 0.5 ~2e-7 m, 0.25 follows rtol (1.7e-7 m at 1e-8, 2.0e-8 m at
-1e-10)."""
+EXPONENTIAL_STEP_FRACTION = 0.05
+"""Exponential integrator: steps are capped at 0.05/ω1, ω1 the lowest flexible frequency of
+the structure at rest (2.16 rad/s for the paper's satellite, so 0.023 s). The nonlinear rest
+N carries the deflection's oscillation, which a step's three-node quadrature must resolve;
+where N is small — a free hub coasting at a low rate — the step estimate alone let steps
+grow to seconds (tip error 5e-5 m on the τ0 = 300 N·m slew at rtol 1e-8). Measured there,
+tip error at rtol 1e-8 / 1e-10 / 1e-11: cap 0.25 gives 1.7e-7 / 2.0e-8 / 1.4e-8 m (a floor
+set in the coast), 0.1 gives 4.3e-8 / 2.8e-9 / 1.4e-9 m, 0.05 gives 2.3e-8 / 1.2e-9 /
+3.1e-10 m at 30 % more steps than 0.25 at rtol 1e-10."""
 DEFAULT_SAMPLES = 1001
 DEFAULT_MAX_STEPS = 2_000_000
 """Step budget of one run: ~10 s of the full model at n = 5 (60 600 steps per 40 s of
@@ -94,7 +99,14 @@ class StepBudgetError(ValueError):
                          f"beyond max_steps = {max_steps}; shorten t_end_s or raise max_steps")
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
-METHODS: tuple[str, ...] = ("compiled", "scipy", "residual", "exponential")
+METHODS: tuple[str, ...] = ("auto", "compiled", "scipy", "residual", "exponential")
+AUTO_EXPONENTIAL_ABOVE_RAD_S = 300.0
+"""``method="auto"`` integrates with the exponential method when the highest elastic
+frequency exceeds 300 rad/s, and with compiled DOP853 below. Above it DOP853's step is set by
+its stability cap (0.8 · 5.96/ω_max < 0.016 s), not by accuracy: on the τ0 = 300 N·m slew
+at rtol 1e-8, n = 5 (ω_max = 107 rad/s) averages 0.015 s per step, a third of its cap, while
+n = 10 (ω_max ≈ 570 rad/s) takes 4005 steps at rtol 1e-6 and 4990 at 1e-8, its cap's
+count. The full model's axial modes (≥ 800 rad/s) always go to the exponential method."""
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
 modes of the n = 5 model's range (its fifth mode is 107 rad/s), so the step limit is that of
@@ -120,11 +132,12 @@ class _Model:
     tip_check: np.ndarray
     basis: ResidualBasis | None = None
     split: tuple | None = None
+    method: str = "compiled"
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
              axial: str, cutoff_rad_s: float | None = None,
-             exponential: bool = False) -> tuple[_Model, tuple]:
+             method: str = "compiled") -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -147,18 +160,21 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
     n_state = hub + 2 * n1 + 2 * n
     variant = _VARIANT[axial]
     system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
-    if exponential:
+    omega_max = _highest_frequency(matrices, axial == "dynamic")
+    if method == "auto":
+        method = ("exponential" if omega_max > AUTO_EXPONENTIAL_ABOVE_RAD_S
+                  and axial != "quasi-static" else "compiled")
+    if method == "exponential":
         from .exponential import rest_split
 
         # no stability cap: the oscillators of the rest problem are integrated exactly
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
         cap = EXPONENTIAL_STEP_FRACTION / float(np.sqrt(np.min(split[0][split[0] > 0])))
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
-                       n_state - 2 * n, tip2, split=split), system)
-    omega_max = _highest_frequency(matrices, axial == "dynamic")
+                       n_state - 2 * n, tip2, split=split, method=method), system)
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
-                   n_state - 2 * n, tip2), system)
+                   n_state - 2 * n, tip2, method=method), system)
 
 
 def _expand_residual(prepared: _Model, system: tuple, maneuver: Maneuver, t: np.ndarray,
@@ -218,7 +234,7 @@ def _check(maneuver: object, model: object, t_end_s: object, modes: object, full
 
 def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
              t_end_s: float = 60.0, modes: int = 5, full: bool = False,
-             axial: str = "dynamic", method: str = "compiled",
+             axial: str = "dynamic", method: str = "auto",
              rtol: float = DEFAULT_RTOL, atol: float = DEFAULT_ATOL,
              samples: int = DEFAULT_SAMPLES, fixed_step_s: float | None = None,
              max_steps: int = DEFAULT_MAX_STEPS,
@@ -244,11 +260,16 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         Treatment of the axial field in the full model: integrated (default; steps capped at
         the explicit stability limit of the axial modes) or condensed onto its centrifugal
         stretch (cheaper, but measured no closer to the full model than the simplified one).
-    method : {"compiled", "scipy", "residual"}
-        Integrator: compiled DOP853 (default), scipy's ``solve_ivp`` DOP853 (reference), or
-        ``residual``: compiled DOP853 on the bending modes up to ``residual_cutoff_rad_s``,
-        the higher ones held quasi-static (residual flexibility; simplified model only), so
-        the step is not bound by the highest mode of a large n.
+    method : {"auto", "compiled", "scipy", "residual", "exponential"}
+        Integrator. ``auto`` (default): compiled DOP853 while the highest elastic frequency
+        is below 300 rad/s (the paper's n = 5), the exponential method above it — many
+        modes, the full model — where DOP853's step would be bound by stability
+        (:data:`AUTO_EXPONENTIAL_ABOVE_RAD_S`). ``compiled``: DOP853; ``scipy``: scipy's
+        ``solve_ivp`` DOP853 (reference); ``residual``: compiled DOP853 on the bending modes
+        up to ``residual_cutoff_rad_s``, the higher ones held quasi-static (simplified model
+        only); ``exponential``: the rest problem's oscillators solved exactly, the step set
+        by accuracy (:mod:`amm.exponential`). The trajectory's ``method`` records the one
+        used.
     rtol, atol : float
         Integrator tolerances (relative; absolute in m, m/s, rad, rad/s).
     samples : int
@@ -297,7 +318,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         raise ValueError("method='exponential' integrates the axial field; use "
                          "axial='dynamic' (or method='compiled' for axial='quasi-static')")
     prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
-                                exponential=method == "exponential")
+                                method=method)
+    method = prepared.method if method == "auto" else method
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:

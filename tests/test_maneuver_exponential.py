@@ -62,7 +62,7 @@ def test_step_not_bound_by_the_fastest_mode():
 def test_lean_load_equals_the_kernel_path(maneuver):
     # the simplified model's N, written out in modal coordinates, against the same N through
     # amm.kernels.rhs and the transforms: the two paths differ by round-off only
-    prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", exponential=True)
+    prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", method="exponential")
     lean = prepared.split
     general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8],
                           np.zeros(1, dtype=np.int64))
@@ -97,17 +97,17 @@ def test_agrees_with_dop853(full, modes, maneuver, t_end, bound):
         assert np.max(np.abs(trajectory.q1 - reference.q1)) < 1e-9
 
 
-def test_energy_and_momentum_kept_while_coasting():
-    # after T the hub is torque free: T + U and the angular momentum are invariants of the
-    # equations; their drift measures the integrator (DOP853 at rtol 1e-10 drifts ~1e-9)
-    trajectory = simulate(SAT, SLEW, "foam", 40.0, modes=5, samples=401, rtol=1e-10,
-                          atol=1e-12, method="exponential")
-    coast = trajectory.t_s > 15.5
-    energy = trajectory.energy_j[coast]
-    momentum = trajectory.momentum_kg_m2_s
-    assert np.ptp(energy) < 1e-7 * np.max(np.abs(energy))
-    # the net momentum after a full sine period is ~0: measure against its peak
-    assert np.ptp(momentum[coast]) < 1e-7 * np.max(np.abs(momentum))
+@pytest.mark.parametrize("full", [False, True])
+def test_energy_and_momentum_kept_while_coasting(full):
+    # τ = 0 after T: T + U and ∂T/∂θ̇ are invariants of the equations, and the oscillators of
+    # the rest problem are propagated exactly, so the drift is far below the tolerance even at
+    # rtol 1e-7 (measured: energy 2e-14 simplified, 3e-11 full; momentum 1.6e-12 and 4e-11).
+    # A wrong hub or Coriolis term in N shows as drift of order 1e-3.
+    for rtol in (1e-7, 1e-10):
+        summary = simulate(SAT, SLEW, "foam", 25.0, full=full, rtol=rtol, atol=rtol * 1e-2,
+                           method="exponential").summary()
+        assert summary["energy_drift_rel"] < 1e-9
+        assert summary["momentum_drift_rel"] < 1e-9
 
 
 def test_divergence_is_reported():

@@ -29,7 +29,7 @@ def test_error_falls_with_the_cutoff_and_the_step_is_not_bound_by_n():
     # cutoff 150 rad/s (5 modes kept) 1.2e-4 m, 300 (8 kept) 1.4e-5 m; each costs what its
     # kept modes cost, not what the 20th mode costs.
     reference = simulate(SAT, SLEW, "foam", 40.0, modes=20, samples=401, rtol=1e-11,
-                         atol=1e-13)
+                         atol=1e-13, method="compiled")
     errors, steps = [], []
     for cutoff in (150.0, 300.0):
         t = simulate(SAT, SLEW, "foam", 40.0, modes=20, samples=401, method="residual",

@@ -31,7 +31,7 @@ def rigid_inertia(sat) -> float:
 def test_compiled_integrator_matches_solve_ivp(maneuver, model, t_end, full):
     # Same method, same tableau, same step control: the two differ by round-off only,
     # measured 2e-11 m over 40 s; 1e-9 m is 10× below the accuracy target of the maneuvers.
-    a = simulate(SAT, maneuver, model, t_end, full=full, samples=401)
+    a = simulate(SAT, maneuver, model, t_end, full=full, samples=401, method="compiled")
     b = simulate(SAT, maneuver, model, t_end, full=full, samples=401, method="scipy")
     assert a.status == b.status == "ok"
     assert abs(a.steps - b.steps) <= 2  # the same step sequence, not just the same answer
@@ -51,7 +51,7 @@ def test_energy_and_momentum_conserved_after_the_slew(model, full):
     drifts = []
     for rtol in (1e-5, 1e-7, 1e-10):
         summary = simulate(SAT, SLEW_300, model, t_end, full=full, rtol=rtol,
-                           atol=rtol * 1e-2).summary()
+                           atol=rtol * 1e-2, method="compiled").summary()
         drifts.append((summary["energy_drift_rel"], summary["momentum_drift_rel"]))
     energy, momentum = np.array(drifts).T
     assert energy[-1] < 1e-11 and momentum[-1] < 1e-11
