@@ -227,19 +227,13 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
 
-# inlined at its one call site in the integrator: passing the two tuples to a separately
-# compiled function cost ~190 ns per call (measured: 290 ns per lean load against 100 ns
-# with the arrays unpacked)
-@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
-def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-          positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
-          accel):
-    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
+@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
+                 _MAT, _VEC, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
+def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
+                  positions, velocities, work, physical, derivative, accel):
+    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
+    N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
     m = mu.size
-    if lean:
-        _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
-                   accel)
-        return
     for i in range(m):
         x = 0.0
         v = 0.0
@@ -258,6 +252,23 @@ def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_mod
         for j in range(m):
             acc += to_modal[i, j] * accel[j]
         loads[out_row, i] = acc
+
+
+# inlined at its one call site in the integrator: passing the two tuples to a separately
+# compiled function cost ~190 ns per call (measured: 290 ns per lean load against 100 ns
+# with the arrays unpacked)
+@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
+def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
+          positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
+          accel):
+    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
+    m = mu.size
+    if lean:
+        _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
+                   accel)
+        return
+    _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
+                  positions, velocities, work, physical, derivative, accel)
 
 
 @nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
