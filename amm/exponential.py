@@ -162,14 +162,14 @@ def _call_coefficients(s, c):
 @nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC), cache=True, no_cpython_wrapper=True)
 def _step_coefficients(h, theta, omega, phi, prop, c):
     """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
-    position coefficient, row 2j+1 the velocity one, for j = 0…2 the operators
+    position coefficient, row 2j+1 the velocity one, for j = 0, 1, … (up to 3) the operators
     θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh); ``c`` is
     scratch of six."""
     tau = theta * h
     for k in range(omega.size):
         _coefficients(omega[k] * tau, c)
         power = theta
-        for j in range(3):
+        for j in range(phi.shape[0] // 2):
             phi[2 * j, k] = power * tau * c[j + 2]
             phi[2 * j + 1, k] = power * c[j + 1]
             power *= theta
@@ -262,7 +262,6 @@ def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_mod
           positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
           accel):
     """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
-    m = mu.size
     if lean:
         _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
                    accel)
@@ -286,15 +285,19 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
         out[out_row, velocities[i]] = v
 
 
-_STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0])   # stages 2–5, then the result
-_STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1])       # E(½h) or E(h)
+# stages 2–5, the result, and the check at ¾ of the step
+_STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0, 0.75])
+_STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
+_CHECK = 0.75
 
 
-@nb.njit(nb.void(_F, _VEC, _MAT, _MAT, nb.float64[:, :, :, ::1], nb.float64[:, :, ::1],
-                 _VEC), cache=True, no_cpython_wrapper=True)
-def _tableau(h, omega, half, full, table, prop, scratch):
+@nb.njit(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
+                 nb.float64[:, :, ::1], _MAT, _VEC), cache=True, no_cpython_wrapper=True)
+def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
     """The step's coefficients per mode: ``table[s, j, 0|1]`` the position and velocity
-    weights of load j in stage s + 2 (s = 4: the result), ``prop[0|1]`` E(½h) and E(h).
+    weights of load j in stage s + 2 (s = 4: the result; s = 5: the dense state at ¾ of the
+    step, where N is checked), ``prop[0|1|2]`` E(½h), E(h), E(¾h), and ``defect`` the weights
+    that turn the check's interpolation defect into the local error.
 
     Hochbruck & Ostermann's method (docs/theory/time-integration.md), with
     φ_{j,½} = φ_j(½hL) and φ_j = φ_j(hL):
@@ -304,12 +307,13 @@ def _tableau(h, omega, half, full, table, prop, scratch):
     """
     _step_coefficients(h, 0.5, omega, half, prop[0], scratch)
     _step_coefficients(h, 1.0, omega, full, prop[1], scratch)
+    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch)
     table[:] = 0.0
     for r in range(2):
         for k in range(omega.size):
             # rows of ``half`` hold θ^j φ_j(θhL) at θ = ½, so φ_j(½hL) = 2^j × row j
             p1h, p2h, p3h = 2.0 * half[r, k], 4.0 * half[2 + r, k], 8.0 * half[4 + r, k]
-            p1, p2, p3 = full[r, k], full[2 + r, k], full[4 + r, k]
+            p1, p2, p3, p4 = full[r, k], full[2 + r, k], full[4 + r, k], full[6 + r, k]
             table[0, 0, r, k] = 0.5 * p1h
             table[1, 0, r, k] = 0.5 * p1h - p2h
             table[1, 1, r, k] = p2h
@@ -325,6 +329,15 @@ def _tableau(h, omega, half, full, table, prop, scratch):
             table[4, 0, r, k] = p1 - 3.0 * p2 + 4.0 * p3
             table[4, 3, r, k] = -p2 + 4.0 * p3
             table[4, 4, r, k] = 4.0 * p2 - 8.0 * p3
+            # the dense output at θ = ¾ (rows of ``check`` hold θ^j φ_j(θhL) = P_j)
+            q1, q2, q3 = check[r, k], check[2 + r, k], check[4 + r, k]
+            table[5, 0, r, k] = q1 - 3.0 * q2 + 4.0 * q3
+            table[5, 3, r, k] = -q2 + 4.0 * q3
+            table[5, 4, r, k] = 4.0 * q2 - 8.0 * q3
+            # N − p2 ≈ C σ(σ − ½)(σ − 1) over the step (p2 the quadratic through N1, N5,
+            # N4), so the local error is h ∫ e^{(1−σ)hL} C σ(σ−½)(σ−1) dσ
+            # = h (6φ4 − 3φ3 + ½φ2) C, and C = defect at ¾ / (¾ · ¼ · (−¼))
+            defect[r, k] = (6.0 * p4 - 3.0 * p3 + 0.5 * p2) / (-3.0 / 64.0)
 
 
 @nb.njit(_INTEGRATE_SIG, cache=True)
@@ -357,12 +370,15 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             b += to_modal[i, j] * y0[velocities[j]]
         modal[0, i] = a
         modal[0, m + i] = b
-    loads = np.zeros((6, m))   # N1 … N5, N(new)
-    half = np.zeros((6, m))
-    full = np.zeros((6, m))
-    table = np.zeros((5, 5, 2, m))
-    prop = np.zeros((2, 3, m))
+    loads = np.zeros((7, m))   # N1 … N5, N(new), N at ¾ of the step
+    half = np.zeros((8, m))
+    full = np.zeros((8, m))
+    check = np.zeros((8, m))
+    table = np.zeros((6, 5, 2, m))
+    prop = np.zeros((3, 3, m))
+    defect = np.zeros((2, m))
     dense_phi = np.zeros((6, m))
+    error_time = np.zeros((1, 2 * m))
     dense_prop = np.zeros((3, m))
     scratch = np.zeros(6)
     h_coefficients = -1.0
@@ -409,12 +425,12 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 h = t_end - t
             if h != h_coefficients:
                 # a step of the same size (fixed steps, the cap) reuses them
-                _tableau(h, omega, half, full, table, prop, scratch)
+                _tableau(h, omega, half, full, check, table, prop, defect, scratch)
                 h_coefficients = h
         row = 0
         t_load = t0
         if s >= 0:
-            row = 1 if s < 4 else 2
+            row = 2 if s == 4 else 1
             t_load = t + _STAGE_TIME[s] * h
             p = _STAGE_PROPAGATOR[s]
             for k in range(m):
@@ -422,7 +438,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 b = modal[0, m + k]
                 x = prop[p, 0, k] * a + prop[p, 1, k] * b
                 v = prop[p, 0, k] * b - prop[p, 2, k] * a
-                for j in range(s + 1):
+                for j in range(min(s + 1, 5)):
                     g = h * loads[j, k]
                     x += table[s, j, 0, k] * g
                     v += table[s, j, 1, k] * g
@@ -432,25 +448,34 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
               positions, velocities, spin, hub_row, hub_load, lean, work, physical,
               derivative, accel)
         evaluations += 1
-        if s < 4:
+        if s < 5:
             s += 1
             continue
         s = 0
-        # the embedded third-order result takes the mean of stages 2 and 3 for N5
+        # two estimates: the embedded third-order result (the mean of stages 2 and 3 for N5)
+        # sees how N depends on the stage states; the defect of N at ¾ of the step against
+        # the quadratic through N1, N5, N4 sees what the quadrature misses of N's variation
+        # in time, which the first is blind to (its stages share their times)
         for r in range(2):
             for k in range(m):
                 error_modal[0, r * m + k] = h * table[4, 4, r, k] * (
                     loads[4, k] - 0.5 * (loads[1, k] + loads[2, k]))
+                interpolated = (-0.125 * loads[0, k] + 0.75 * loads[4, k]
+                                + 0.375 * loads[3, k])
+                error_time[0, r * m + k] = h * defect[r, k] * (loads[6, k] - interpolated)
         _to_physical(modal, 2, psi, positions, velocities, y_new, 0)
-        _to_physical(error_modal, 0, psi, positions, velocities, error_physical, 0)
         error = 0.0
         finite = True
         for i in range(n):
             if not np.isfinite(y_new[0, i]):
                 finite = False
-            sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
-            error += (error_physical[0, i] / sc) ** 2
-        error = np.sqrt(error / n)
+        for estimate in (error_modal, error_time):
+            _to_physical(estimate, 0, psi, positions, velocities, error_physical, 0)
+            norm = 0.0
+            for i in range(n):
+                sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
+                norm += (error_physical[0, i] / sc) ** 2
+            error = max(error, np.sqrt(norm / n))
         if not finite:
             status = STATUS_NONFINITE
             break

@@ -46,7 +46,7 @@ from .matrices import ModalMatrices, modal_matrices, shape_integral
 from .parameters import Satellite
 from .reference import axial_stretch
 from .runs import DIVERGENCE_MULTIPLE, run_compiled, run_scipy
-from .systems import ResidualBasis, compiled_system, residual_system
+from .systems import ResidualBasis, axial_modes, compiled_system, residual_system
 from .trajectory import Trajectory, elastic_energy, invariants
 
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
@@ -72,15 +72,22 @@ the cap the error control thrashes at the stability limit (measured on the τ0 =
 0–15 s, rtol 1e-8: 25657 steps + 6487 rejected, against 21669 steps and none with the cap;
 tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
-EXPONENTIAL_STEP_FRACTION = 0.05
-"""Exponential integrator: steps are capped at 0.05/ω1, ω1 the lowest flexible frequency of
-the structure at rest (2.16 rad/s for the paper's satellite, so 0.023 s). The nonlinear rest
-N carries the deflection's oscillation, which a step's three-node quadrature must resolve;
-where N is small — a free hub coasting at a low rate — the step estimate alone let steps
-grow to seconds (tip error 5e-5 m on the τ0 = 300 N·m slew at rtol 1e-8). Measured there,
-tip error at rtol 1e-8 / 1e-10 / 1e-11: cap 0.25 gives 1.7e-7 / 2.0e-8 / 1.4e-8 m (a floor
-set in the coast), 0.1 gives 4.3e-8 / 2.8e-9 / 1.4e-9 m, 0.05 gives 2.3e-8 / 1.2e-9 /
-3.1e-10 m at 30 % more steps than 0.25 at rtol 1e-10."""
+def axial_step_cap(lowest_axial_rad_s: float, rtol: float) -> float:
+    """Exponential integrator, full model: the step cap κ/ω_a (s), ω_a the lowest axial
+    frequency of the structure at rest, κ = 4 (rtol/1e-7)^¼ within [0.5, 4].
+
+    The axial field's free oscillation (excited by a kink of the load, e.g. the end of the
+    torque pulse) reaches the bending through the Coriolis and hub-inertia coupling at ω_a;
+    with ω_a h > 1 the step's quadrature aliases it, and neither error estimate sees the
+    aliasing, whose effect on the tip grows steadily while the hub coasts. Measured on the
+    τ0 = 300 N·m slew (ω_a = 802 rad/s) against DOP853 with a step of 8.3e-5 s, tip error
+    after 25 s of coasting: κ = 8: 3e-7 m, 4: 1–5e-9 m, 2: 2e-10 m, 0.5: 1e-11 m, about as
+    κ⁴; the rule keeps the error below rtol × (1 m) on that case.
+    """
+    kappa = min(4.0, max(0.5, 4.0 * (rtol / 1e-7) ** 0.25))
+    return kappa / lowest_axial_rad_s
+
+
 DEFAULT_SAMPLES = 1001
 DEFAULT_MAX_STEPS = 2_000_000
 """Step budget of one run: ~10 s of the full model at n = 5 (60 600 steps per 40 s of
@@ -137,7 +144,7 @@ class _Model:
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
              axial: str, cutoff_rad_s: float | None = None,
-             method: str = "compiled") -> tuple[_Model, tuple]:
+             method: str = "compiled", rtol: float = DEFAULT_RTOL) -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -169,7 +176,10 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
 
         # no stability cap: the oscillators of the rest problem are integrated exactly
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
-        cap = EXPONENTIAL_STEP_FRACTION / float(np.sqrt(np.min(split[0][split[0] > 0])))
+        cap = np.inf
+        if axial == "dynamic":
+            lowest_axial = float(np.sqrt(np.min(axial_modes(matrices)[0])))
+            cap = axial_step_cap(lowest_axial, rtol)
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
                        n_state - 2 * n, tip2, split=split, method=method), system)
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
@@ -318,7 +328,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         raise ValueError("method='exponential' integrates the axial field; use "
                          "axial='dynamic' (or method='compiled' for axial='quasi-static')")
     prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
-                                method=method)
+                                method=method, rtol=float(rtol))
     method = prepared.method if method == "auto" else method
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))

@@ -79,22 +79,39 @@ def test_lean_load_equals_the_kernel_path(maneuver):
 
 
 @pytest.mark.parametrize("full,modes,maneuver,t_end,bound", [
-    (False, 5, SLEW, 40.0, 1e-6), (True, 5, SLEW, 40.0, 1e-6),
-    (False, 40, SLEW, 40.0, 1e-6), (False, 5, SpinUp(1.0, 15.0), 30.0, 1e-7),
-    (True, 5, SpinUp(1.0, 15.0), 30.0, 1e-7)])
+    (False, 5, SLEW, 40.0, 5e-8), (True, 5, SLEW, 40.0, 5e-9),
+    (False, 40, SLEW, 40.0, 5e-8), (False, 5, SpinUp(1.0, 15.0), 30.0, 2e-8),
+    (True, 5, SpinUp(1.0, 15.0), 30.0, 1e-10)])
 def test_agrees_with_dop853(full, modes, maneuver, t_end, bound):
-    # rtol 1e-8; measured tip errors: slew 1.6e-7 (n = 5), 1.8e-7 (full), 2.2e-7 (n = 40);
-    # spin-up 1.1e-8 and 1.5e-8 (the bounds leave a factor 5-7 for other platforms)
+    # default rtol 1e-8; measured tip errors against DOP853 at 1e-11: slew 7.6e-9 (n = 5),
+    # 4.2e-10 (full), 1.2e-8 (n = 40); spin-up 3.9e-9 and 1.1e-12 (full: its step is capped
+    # by the axial resolution rule). The bounds leave a factor 4–10.
     reference = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
-                         rtol=1e-11, atol=1e-13)
+                         rtol=1e-11, atol=1e-13, method="compiled")
     trajectory = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
                           method="exponential")
     assert trajectory.status == "ok"
     assert _tip_error(reference, trajectory) < bound
     if full:
         # the axial coordinates are O(1e-5 m): held to the absolute tolerance (atol 1e-10;
-        # measured 5e-11 m on the slew)
-        assert np.max(np.abs(trajectory.q1 - reference.q1)) < 1e-9
+        # measured 2e-12 m on the slew)
+        assert np.max(np.abs(trajectory.q1 - reference.q1)) < 1e-10
+
+
+@pytest.mark.slow
+def test_full_model_coast_against_a_fine_dop853(monkeypatch):
+    # DOP853's own step on the full model is capped at 0.8 of its stability limit for the
+    # top axial mode (hω = 4.8, accurate only because those modes carry little); with the cap
+    # at 0.1 (8.3e-5 s, 485 000 steps) it is a reference for the axial–bending coupling that
+    # the axial resolution rule of the exponential method is about (measured 4e-10 m)
+    import amm.simulation as simulation
+
+    monkeypatch.setattr(simulation, "STABILITY_FRACTION", 0.1)
+    fine = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401, rtol=1e-11, atol=1e-13,
+                    method="compiled", max_steps=10**7)
+    trajectory = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401,
+                          method="exponential")
+    assert _tip_error(fine, trajectory) < 5e-9
 
 
 @pytest.mark.parametrize("full", [False, True])
