@@ -107,13 +107,7 @@ class StepBudgetError(ValueError):
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
 METHODS: tuple[str, ...] = ("auto", "compiled", "scipy", "residual", "exponential")
-AUTO_EXPONENTIAL_ABOVE_RAD_S = 300.0
-"""``method="auto"`` integrates with the exponential method when the highest elastic
-frequency exceeds 300 rad/s, and with compiled DOP853 below. Above it DOP853's step is set by
-its stability cap (0.8 · 5.96/ω_max < 0.016 s), not by accuracy: on the τ0 = 300 N·m slew
-at rtol 1e-8, n = 5 (ω_max = 107 rad/s) averages 0.015 s per step, a third of its cap, while
-n = 10 (ω_max ≈ 570 rad/s) takes 4005 steps at rtol 1e-6 and 4990 at 1e-8, its cap's
-count. The full model's axial modes (≥ 800 rad/s) always go to the exponential method."""
+
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
 modes of the n = 5 model's range (its fifth mode is 107 rad/s), so the step limit is that of
@@ -167,10 +161,10 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
     n_state = hub + 2 * n1 + 2 * n
     variant = _VARIANT[axial]
     system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
-    omega_max = _highest_frequency(matrices, axial == "dynamic")
     if method == "auto":
-        method = ("exponential" if omega_max > AUTO_EXPONENTIAL_ABOVE_RAD_S
-                  and axial != "quasi-static" else "compiled")
+        # measured (flexsat bench maneuvers): the exponential method is the faster one at
+        # equal tip error on every model it integrates, n = 5 included
+        method = "compiled" if axial == "quasi-static" else "exponential"
     if method == "exponential":
         from .exponential import rest_split
 
@@ -182,6 +176,7 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
             cap = axial_step_cap(lowest_axial, rtol)
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
                        n_state - 2 * n, tip2, split=split, method=method), system)
+    omega_max = _highest_frequency(matrices, axial == "dynamic")
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
                    n_state - 2 * n, tip2, method=method), system)

@@ -20,19 +20,28 @@ from amm.simulation import simulate
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def test_chunked_integration_takes_the_same_steps(monkeypatch):
+@pytest.mark.parametrize("method", ["compiled", "exponential"])
+def test_chunked_integration_takes_the_same_steps(monkeypatch, method):
     # chunks of 7 steps resume with the step size and state the last chunk ended with: the
-    # same step sequence and the same samples as one long call, bit for bit
+    # same step sequence and the same samples as one long call (DOP853: bit for bit; the
+    # exponential method maps the state to the rest modes and back at each chunk, so
+    # round-off: measured 0 steps apart and ~1e-15 m)
     from amm import runs
 
-    whole = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 20.0, samples=401)
+    whole = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 20.0, samples=401,
+                     method=method)
     monkeypatch.setattr(runs, "_chunk_steps", lambda n_state: 7)
-    chunked = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 20.0, samples=401)
+    chunked = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 20.0, samples=401,
+                       method=method)
     assert chunked.steps == whole.steps and chunked.rejected == whole.rejected
-    np.testing.assert_array_equal(chunked.tip_deflection_m, whole.tip_deflection_m)
+    if method == "compiled":
+        np.testing.assert_array_equal(chunked.tip_deflection_m, whole.tip_deflection_m)
+    else:
+        np.testing.assert_allclose(chunked.tip_deflection_m, whole.tip_deflection_m,
+                                   rtol=0, atol=1e-12)
 
 
-@pytest.mark.parametrize("method", ["compiled", "scipy"])
+@pytest.mark.parametrize("method", ["compiled", "scipy", "exponential"])
 def test_progress_is_told_the_time_reached_up_to_the_end(monkeypatch, method):
     from amm import runs
 

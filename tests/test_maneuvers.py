@@ -96,9 +96,11 @@ def test_observed_order_is_eight():
     # fixed steps, two modes (ω₂ = 11.8 rad/s, so h ω₂ <= 2.4: inside the stability region),
     # against a 1e-13 adaptive reference; DOP853 is of order 8.
     spin = SpinUp(0.3, 20.0)
-    reference = simulate(SAT, spin, "foam", 20.0, modes=2, rtol=1e-13, atol=1e-15, samples=21)
+    reference = simulate(SAT, spin, "foam", 20.0, modes=2, rtol=1e-13, atol=1e-15, samples=21,
+                         method="compiled")
     steps = np.array([0.2, 0.14, 0.1])
-    errors = [np.abs(simulate(SAT, spin, "foam", 20.0, modes=2, fixed_step_s=h, samples=21)
+    errors = [np.abs(simulate(SAT, spin, "foam", 20.0, modes=2, fixed_step_s=h, samples=21,
+                              method="compiled")
                      .tip_deflection_m - reference.tip_deflection_m).max() for h in steps]
     slope = np.polyfit(np.log(steps), np.log(errors), 1)[0]
     assert slope == pytest.approx(8.0, abs=0.5)

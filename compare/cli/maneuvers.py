@@ -112,7 +112,8 @@ def _simulate(args: argparse.Namespace) -> str:
         return to_json(summary)
     lines = [f"{args.model.upper()} {title}, {t_end:g} s, {modes} modes "
              f"({'explicit' if args.modes is not None else 'chosen'}), "
-             f"{'full' if args.full else 'simplified'} model ({args.integrator})"]
+             f"{'full' if args.full else 'simplified'} model ({trajectory.method} "
+             "integrator)"]
     lines += [f"  {key:<26} {value}" for key, value in summary.items()
               if key not in ("model_record", "error_budget", "warnings")]
     lines += [f"warning: {text}" for text in summary["warnings"]]
@@ -141,12 +142,14 @@ def register(sub: argparse._SubParsersAction) -> None:
                        help="tip-deflection tolerance in metres the chosen modes must meet "
                        "(default 1e-6); explicit --modes win and are still estimated")
         q.add_argument("--full", action="store_true", help="include the axial field")
-        q.add_argument("--integrator", choices=["compiled", "scipy", "residual", "exponential"],
-                       default="compiled",
-                       help="compiled DOP853 (default), scipy's solve_ivp DOP853 (reference), "
-                       "residual: modes above --cutoff held quasi-static (simplified model), "
-                       "or exponential: the elastic modes solved exactly, the step set by "
-                       "accuracy, not by the fastest mode (many modes, --full)")
+        q.add_argument("--integrator",
+                       choices=["auto", "exponential", "compiled", "scipy", "residual"],
+                       default="auto",
+                       help="auto (default): exponential, or compiled DOP853 for the "
+                       "quasi-static axial treatment; exponential: the elastic modes solved "
+                       "exactly, the step set by accuracy, not by the fastest mode; compiled: "
+                       "DOP853; scipy: solve_ivp's DOP853 (reference); residual: modes above "
+                       "--cutoff held quasi-static (simplified model)")
         q.add_argument("--cutoff", type=float, metavar="RAD_S",
                        help="--integrator residual: highest integrated mode frequency "
                        "(rad/s, default 150)")

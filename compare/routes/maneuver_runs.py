@@ -34,7 +34,7 @@ def deflection_warnings(trajectory: Trajectory, length_m: float) -> list[str]:
 
 
 def run(satellite: amm.Satellite, maneuver: SpinUp | TorqueSlew, model: str, t_end_s: float,
-        modes: int = 5, full: bool = False, integrator: str = "compiled",
+        modes: int = 5, full: bool = False, integrator: str = "auto",
         samples: int = 1001, max_steps: int | None = None,
         cutoff_rad_s: float | None = None, progress=None) -> Trajectory:
     """One maneuver with the project's default tolerances (step budget, cutoff unless given);

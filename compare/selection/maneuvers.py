@@ -39,7 +39,8 @@ def richer_modes(n: int) -> int:
 
 
 def integrator_rtol(atol_tip_m: float, length_m: float) -> float:
-    """DOP853 relative tolerance for a tip tolerance: 1e-3 atol/L, within [1e-12, 1e-8]."""
+    """Integrator relative tolerance for a tip tolerance: 1e-3 atol/L, within [1e-12, 1e-8]
+    (both integrators' tip error is at most ~L · rtol: docs/guide/maneuvers.md)."""
     return min(1e-8, max(1e-12, 1e-3 * atol_tip_m / length_m))
 
 
@@ -171,7 +172,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         + (" + rod modes" if use_full else ""), full=use_full, planes=("in",), dofs=tuple(dofs),
         left_out=tuple(left_out),
         estimator=f"tip deflection against n' = {richer_modes(n)} at every sample "
-                  f"(DOP853 rtol {rtol:g})",
+                  f"({trajectory.method} integrator, rtol {rtol:g})",
         cost_s=time.perf_counter() - start, explicit=modes is not None,
         notes=tuple(notes))
     value = {"maneuver": _describe(maneuver), "spin_model": model, "t_end_s": t_end_s,

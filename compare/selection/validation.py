@@ -8,7 +8,8 @@ beams. True errors are measured against over-resolved references:
 - spectra: the mesh route (simplified or full, as chosen), Richardson-extrapolated from
   NE = max(640, 2 × the chosen NE) and half of it (the other route when the assumed modes
   were chosen, the same route at least twice finer when the mesh was);
-- maneuvers: assumed modes with twice the chosen n (at least 16) at DOP853 rtol 1e-11.
+- maneuvers: assumed modes with twice the chosen n (at least 16) at rtol 1e-11 (the default
+  integrator, whose agreement with DOP853 the tests hold to the tolerance).
 
 Costs are wall times of this process on a shared machine: the ratios, not the seconds,
 are the result. See docs/guide/accuracy.md.
