@@ -11,8 +11,7 @@ a set of independent oscillators, which the method integrates exactly, and ``N``
 Coriolis and foreshortening terms and the change of the hub inertia — is smooth and varies on
 the time scale of the hub motion, not of the stiffest mode. So the step is set by the accuracy
 of ``N``, not by the stability of the highest bending or axial mode: this is what makes many
-modes and the full model affordable (docs/theory/time-integration.md, "Exponential
-integrator").
+modes and the full model affordable (docs/theory/exponential-integrator.md).
 
 The scheme is Hochbruck & Ostermann's five-stage explicit exponential Runge–Kutta method of
 stiff order four (SIAM J. Numer. Anal. 43, 2005; Acta Numerica 19, 2010, §2.3), with the
@@ -198,8 +197,8 @@ def _spin_product(spin, modal, row, w):
 
 @nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
-    """N of the simplified model in the rest modes, one m × m product (docs/theory/
-    time-integration.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
+    """N of the simplified model in the rest modes, one m × m product
+    (docs/theory/exponential-integrator.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
     free hub: r = ψ0 (τ − 2θ̇ ξ̇·w) + θ̇² w, θ̈ = ψ0·(r − μξ)/(1 + |ψ0|² s), N = r − ψ0 s θ̈;
     prescribed hub: N = θ̇² w − ṽ θ̈."""
     m = mu.size
@@ -299,7 +298,7 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
     step, where N is checked), ``prop[0|1|2]`` E(½h), E(h), E(¾h), and ``defect`` the weights
     that turn the check's interpolation defect into the local error.
 
-    Hochbruck & Ostermann's method (docs/theory/time-integration.md), with
+    Hochbruck & Ostermann's method (docs/theory/exponential-integrator.md), with
     φ_{j,½} = φ_j(½hL) and φ_j = φ_j(hL):
     a21 = ½φ1,½; a31 = ½φ1,½ − φ2,½, a32 = φ2,½; a41 = φ1 − 2φ2, a42 = a43 = φ2;
     a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;

@@ -98,12 +98,14 @@ def test_divergence_is_an_answer_with_its_growth_rate(capsys):
 
 
 def test_ctrl_c_exits_130(monkeypatch, capsys):
-    # KeyboardInterrupt arrives between compiled chunks; the CLI ends with 130, no traceback
-    from amm import compiled
+    # KeyboardInterrupt arrives between compiled chunks (of either integrator); the CLI ends
+    # with 130, no traceback
+    from amm import compiled, exponential
 
     def interrupted(*args):
         raise KeyboardInterrupt
 
     monkeypatch.setattr(compiled, "integrate", interrupted)
+    monkeypatch.setattr(exponential, "integrate", interrupted)
     assert main(["simulate", "torque", "--model", "foam", "--t-end", "5"]) == 130
     assert capsys.readouterr().err == "flexsat: interrupted\n"
