@@ -124,7 +124,16 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
         lo = 0 if index == 0 else np.searchsorted(t_out, a, side="right")
         hi = np.searchsorted(t_out, b, side="right")
         samples = t_out[lo:hi]
-        t, h, rejected_last = a, 0.0, False
+        t, rejected_last = a, False
+        if fixed > 0.0:
+            h = fixed
+        elif prepared.split is not None:
+            # the exponential method's error control settles within a few steps from 1e-3
+            # of the segment (measured: 3–6 rejections per run)
+            h = min(1e-3 * (b - a), prepared.max_step_s)
+        else:
+            h = compiled.initial_step(y, a, b, rtol, atol, system)
+            evaluations += 2
         while True:
             allowance = min(chunk, max_steps - steps)
             (y_seg, filled, status, t_stop, s, r, e, y_stop, h,

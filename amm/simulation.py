@@ -18,7 +18,8 @@ The default ``"auto"`` takes DOP853 while the highest elastic frequency is below
 stability limit: many modes, and the full model, whose axial modes are hundreds to thousands
 of rad/s. Forced onto DOP853 (``method="compiled"``), the full model has its step capped
 below the stability limit of the highest axial mode, which stops the error control from
-thrashing there; it costs ~30× the simplified model. The alternative
+thrashing there; it costs ~30× the simplified model (measured 106 ms against 3.4 ms at n = 5).
+The alternative
 ``axial="quasi-static"`` condenses the axial field onto its centrifugal stretch
 ``(K1 − θ̇²M1) q1 = θ̇² V1ᵀ`` (axial inertia, axial rate and the Coriolis/θ̈ axial loads
 neglected) at the simplified model's cost; measured against the dynamic reference it is no
@@ -52,7 +53,7 @@ from .trajectory import Trajectory, elastic_energy, invariants
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
            "DEFAULT_MAX_STEPS", "StepBudgetError",
            "DIVERGENCE_MULTIPLE",
-           "AXIAL_TREATMENTS", "METHODS"]
+           "AXIAL_TREATMENTS", "COORDINATES", "METHODS"]
 
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
@@ -106,8 +107,18 @@ class StepBudgetError(ValueError):
                          f"beyond max_steps = {max_steps}; shorten t_end_s or raise max_steps")
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
+COORDINATES: tuple[str, ...] = ("modal", "assumed")
 METHODS: tuple[str, ...] = ("auto", "compiled", "scipy", "residual", "exponential")
-
+AUTO_EXPONENTIAL_ABOVE_RAD_S = 300.0
+"""``method="auto"`` integrates with compiled DOP853 while the highest elastic frequency is at
+most 300 rad/s, and with the exponential method above it. Measured at equal tip error on the
+τ0 = 300 N·m slew and the 1 rad/s spin-up (best of 5, one run): n = 5 (ω_max = 107 rad/s),
+DOP853 reaches 1.0e-9 m in 3.4 ms against the exponential method's 1.7e-9 m in 5.3 ms (spin-up:
+1.8e-10 m in 0.9 ms against 6.8e-10 m in 2.2 ms); n = 8 (≈ 300 rad/s) is even (3.7e-9 m in
+7.2 ms against 6.4e-9 m in 5.2 ms); from n = 12 (≈ 700 rad/s) DOP853 is bound by its stability
+cap and the exponential method wins (7.8e-10 m in 12 ms against 2.4e-9 m in 14 ms; spin-up
+5.3e-9 m in 2.3 ms against 9.3 ms), and the more so the more modes. The full model's axial
+modes (≥ 800 rad/s) always take the exponential method."""
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
 modes of the n = 5 model's range (its fifth mode is 107 rad/s), so the step limit is that of
@@ -132,13 +143,15 @@ class _Model:
     i2: int
     tip_check: np.ndarray
     basis: ResidualBasis | None = None
+    phi: np.ndarray | None = None
     split: tuple | None = None
     method: str = "compiled"
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
              axial: str, cutoff_rad_s: float | None = None,
-             method: str = "compiled", rtol: float = DEFAULT_RTOL) -> tuple[_Model, tuple]:
+             coordinates: str = "assumed", method: str = "compiled",
+             rtol: float = DEFAULT_RTOL) -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -156,15 +169,20 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
                                         cutoff_rad_s)
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, hub + 2 * basis.kept,
                        STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / basis.omega_kept_rad_s,
-                       hub, np.ascontiguousarray(basis.phi_low.T @ tip2), basis), system)
+                       hub, np.ascontiguousarray(basis.phi_low.T @ tip2), basis,
+                       method="residual"), system)
     n1 = n if axial == "dynamic" else 0
     n_state = hub + 2 * n1 + 2 * n
     variant = _VARIANT[axial]
-    system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
     if method == "auto":
-        # measured (flexsat bench maneuvers): the exponential method is the faster one at
-        # equal tip error on every model it integrates, n = 5 included
-        method = "compiled" if axial == "quasi-static" else "exponential"
+        omega_max = _highest_frequency(matrices, axial == "dynamic")
+        method = ("exponential" if omega_max > AUTO_EXPONENTIAL_ABOVE_RAD_S
+                  and axial != "quasi-static" else "compiled")
+    # the exponential method's kernel path maps its own modes to the assumed-mode state
+    modal = axial == "none" and coordinates == "modal" and method == "compiled"
+    if modal:
+        variant = kernels.VARIANT_MODAL
+    system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
     if method == "exponential":
         from .exponential import rest_split
 
@@ -177,9 +195,17 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
                        n_state - 2 * n, tip2, split=split, method=method), system)
     omega_max = _highest_frequency(matrices, axial == "dynamic")
+    phi = system[2][1] if modal else None
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
-                   n_state - 2 * n, tip2, method=method), system)
+                   n_state - 2 * n, tip2 if phi is None else np.ascontiguousarray(phi.T @ tip2),
+                   phi=phi, method=method), system)
+
+
+def _from_modal(prepared: _Model, y: np.ndarray) -> np.ndarray:
+    """Modal-variant samples (θ, θ̇, η, η̇) back to (θ, θ̇, q2, u2): q2 = Φη, u2 = Φη̇."""
+    hub, n, phi = prepared.i2, prepared.phi.shape[0], prepared.phi
+    return np.hstack([y[:, :hub], y[:, hub:hub + n] @ phi.T, y[:, hub + n:] @ phi.T])
 
 
 def _expand_residual(prepared: _Model, system: tuple, maneuver: Maneuver, t: np.ndarray,
@@ -244,7 +270,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
              samples: int = DEFAULT_SAMPLES, fixed_step_s: float | None = None,
              max_steps: int = DEFAULT_MAX_STEPS,
              residual_cutoff_rad_s: float = DEFAULT_CUTOFF_RAD_S,
-             progress: Callable[[float], None] | None = None) -> Trajectory:
+             progress: Callable[[float], None] | None = None,
+             coordinates: str = "modal") -> Trajectory:
     """Fly a maneuver from rest and return the sampled trajectory.
 
     Parameters
@@ -292,6 +319,11 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     residual_cutoff_rad_s : float
         ``method="residual"`` only: modes of the non-rotating clamped beam above this
         frequency (rad/s) are quasi-static; default 150.
+    coordinates : {"modal", "assumed"}
+        Compiled simplified model only: integrate in the beam's clamped modes (q2 = Φη,
+        default: one n×n product per right-hand side instead of three) or in the assumed-mode
+        coordinates q2 themselves. Either way the error is measured on (θ, θ̇, q2, u2), so the
+        step sequence and the outputs agree to round-off (docs/theory/time-integration.md).
 
     Returns
     -------
@@ -302,6 +334,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         numerical failure, the trajectory is not an answer).
     """
     _check(maneuver, model, t_end_s, modes, full, axial, method, rtol, atol, samples)
+    check_choice(coordinates, "coordinates", COORDINATES)
     if fixed_step_s is not None:
         if method == "scipy":
             raise ValueError("fixed_step_s needs method='compiled' or 'residual'")
@@ -322,9 +355,11 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     if method == "exponential" and treatment == "quasi-static":
         raise ValueError("method='exponential' integrates the axial field; use "
                          "axial='dynamic' (or method='compiled' for axial='quasi-static')")
+    # scipy's reference and the exponential method's kernel path work in q2 itself
     prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
+                                coordinates if method in ("compiled", "auto") else "assumed",
                                 method=method, rtol=float(rtol))
-    method = prepared.method if method == "auto" else method
+    method = prepared.method
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:
@@ -342,7 +377,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                            float(atol), 1, prepared.tip_check, prepared.i2, bound, system, 0.0,
-                           prepared.max_step_s, 0.0, False)
+                           prepared.max_step_s, 1e-9, False)
     start = time.perf_counter()
     y_out, filled, status, t_stop, counts, reason, stop_time = runner(
         prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model,
@@ -352,6 +387,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     y_out = y_out[:filled]
     if prepared.basis is not None:
         y_out = _expand_residual(prepared, system, maneuver, times, y_out)
+    if prepared.phi is not None:
+        y_out = _from_modal(prepared, y_out)
     return _trajectory(satellite, prepared, maneuver, model, full, treatment, modes,
                        times, y_out, status, reason, t_stop, counts, wall, method)
 

@@ -38,6 +38,7 @@ class Family:
     full: bool
     method: str
     rtols: tuple[float, ...]
+    options: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -60,6 +61,8 @@ FAMILIES = (
     Family("DOP853, simplified n = 40", 40, False, "compiled", (1e-8,)),
     Family("exponential, full n = 5", 5, True, "exponential", (1e-8, 1e-9, 1e-10, 1e-11)),
     Family("DOP853, full n = 5", 5, True, "compiled", (1e-8,)),
+    Family("residual DOP853 (modes above 1000 rad/s quasi-static), simplified n = 40", 40,
+           False, "residual", (1e-8,), (("residual_cutoff_rad_s", 1000.0),)),
 )
 
 
@@ -85,7 +88,7 @@ def fly_families(families=FAMILIES, repeat: int = 3) -> list[StiffRun]:
             best = None
             for _ in range(times):
                 run = _fly(family.modes, family.full, rtol=rtol, atol=rtol * 1e-2,
-                           method=family.method)
+                           method=family.method, **dict(family.options))
                 if best is None or run.wall_s < best.wall_s:
                     best = run
             error = float(np.max(np.abs(best.tip_deflection_m - reference.tip_deflection_m)))
@@ -108,7 +111,8 @@ def target_ratios(runs: list[StiffRun]) -> list[tuple[float, str, StiffRun | Non
     """
     n5_any = ("DOP853, simplified n = 5", "exponential, simplified n = 5")
     n5_dop = ("DOP853, simplified n = 5",)
-    n40 = ("exponential, simplified n = 40", "DOP853, simplified n = 40")
+    n40 = ("exponential, simplified n = 40", "DOP853, simplified n = 40",
+           "residual DOP853 (modes above 1000 rad/s quasi-static), simplified n = 40")
     full = ("exponential, full n = 5", "DOP853, full n = 5")
     rows = []
     for level in ERROR_LEVELS_M:
