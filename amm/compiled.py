@@ -11,6 +11,12 @@ The method is Dormand & Prince's 8(5,3) pair with its 7th-order dense output (Ha
 & Wanner, *Solving ODEs I*, §II.5 and §II.6); the tableau is read from scipy, whose own DOP853
 (``solve_ivp``) is the reference the tests hold this one to. Step-size control follows the
 same book: safety 0.9, growth in [0.2, 10], error exponent −1/8, initial step as in §II.4.
+
+The error norm (and the initial step's norms) are taken on the state in assumed-mode
+coordinates (θ, θ̇, q2, u2) whatever coordinates a variant integrates: for the modal variant
+one n×n product per block and step maps η back (q2 = Φη), so its steps are those of the
+assumed-mode variant and of scipy. The stage sums run with the stage index outside and the
+components inside (contiguous, vectorized), summing in the same order as before.
 """
 
 from __future__ import annotations
@@ -19,8 +25,8 @@ import numba as nb
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
-from ._codes import PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
-from .kernels import SYSTEM_TYPES, hub_motion, rhs
+from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
+from .kernels import SYSTEM_TYPES, hub_motion, inline, jit, rhs
 
 __all__ = ["integrate", "hub_motion", "STATUS_OK", "STATUS_BOUND", "STATUS_NONFINITE",
            "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
@@ -49,9 +55,12 @@ _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.bool
 
 
 _Y, _STAGE, _NEW = 0, 1, 2   # rows of the state buffer: accepted state, stage, step result
+# rows of the buffer the error is measured in (the assumed-mode coordinates): y, y_new, the
+# 5th- and 3rd-order error estimates, and a spare row for the initial step's derivatives
+_PY, _PNEW, _P5, _P3, _PF = 0, 1, 2, 3, 4
 
 
-@nb.njit(_F(_MAT, _I, _VEC), cache=True)
+@inline
 def _rms(x, row, scale):
     acc = 0.0
     n = scale.size
@@ -60,7 +69,7 @@ def _rms(x, row, scale):
     return np.sqrt(acc / n)
 
 
-@nb.njit(nb.boolean(_MAT, _I), cache=True)
+@inline
 def _finite(x, row):
     for i in range(x.shape[1]):
         if not np.isfinite(x[row, i]):
@@ -68,37 +77,75 @@ def _finite(x, row):
     return True
 
 
-@nb.njit(nb.void(_MAT, _MAT, _I, _F, _I), cache=True)
+@inline
 def _combine(ys, k, s, h, out):
-    """ys[out] = ys[_Y] + h Σ_{j<s} A[s, j] k[j]."""
-    for i in range(ys.shape[1]):
-        acc = 0.0
-        for j in range(s):
-            acc += _A[s, j] * k[j, i]
-        ys[out, i] = ys[_Y, i] + h * acc
+    """ys[out] = ys[_Y] + h Σ_{j<s} A[s, j] k[j], the sum in ascending j for every component.
+
+    The stage index runs outside so the inner loop runs over contiguous components (and
+    DOP853's zero coefficients are skipped): the same sums, term by term, as a loop over j
+    inside, at a fraction of the cost.
+    """
+    m = ys.shape[1]
+    a0 = _A[s, 0]
+    for i in range(m):
+        ys[out, i] = a0 * k[0, i]
+    for j in range(1, s):
+        a = _A[s, j]
+        if a != 0.0:
+            for i in range(m):
+                ys[out, i] += a * k[j, i]
+    for i in range(m):
+        ys[out, i] = ys[_Y, i] + h * ys[out, i]
 
 
-@nb.njit(_F(_MAT, _MAT, _F, _F, _F), cache=True)
-def _error_norm(ys, k, h, rtol, atol):
-    """DOP853's combined 5th/3rd-order error estimate of a step, in the tolerance norm."""
-    n = ys.shape[1]
-    e5 = 0.0
-    e3 = 0.0
-    for i in range(n):
-        sc = atol + max(abs(ys[_Y, i]), abs(ys[_NEW, i])) * rtol
+@jit(nb.void(_MAT, _I, _MAT, _I, _MAT, _I, _I), refcounts=False, wrapper=False)
+def _to_assumed(src, row, dst, drow, phi, off, nb_):
+    """dst[drow] = the state src[row] in assumed-mode coordinates: the first ``off`` entries
+    (hub) as they are, then q2 = Φη and u2 = Φη̇. ``nb_ = 0``: the state already is."""
+    m = src.shape[1]
+    if nb_ == 0:
+        for i in range(m):
+            dst[drow, i] = src[row, i]
+        return
+    for i in range(off):
+        dst[drow, i] = src[row, i]
+    for block in range(2):
+        base = off + block * nb_
+        for i in range(nb_):
+            acc = 0.0
+            for j in range(nb_):
+                acc += phi[i, j] * src[row, base + j]
+            dst[drow, base + i] = acc
+
+
+@inline
+def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
+    """DOP853's combined 5th/3rd-order error estimate of a step, in the tolerance norm, with
+    the state and the estimates in assumed-mode coordinates (``phys[_PY]`` holds y)."""
+    m = ys.shape[1]
+    for i in range(m):
         a5 = 0.0
         a3 = 0.0
         for j in range(_STAGES + 1):
             a5 += _E5[j] * k[j, i]
             a3 += _E3[j] * k[j, i]
-        e5 += (a5 / sc) ** 2
-        e3 += (a3 / sc) ** 2
+        err[0, i] = a5
+        err[1, i] = a3
+    _to_assumed(ys, _NEW, phys, _PNEW, phi, off, nb_)
+    _to_assumed(err, 0, phys, _P5, phi, off, nb_)
+    _to_assumed(err, 1, phys, _P3, phi, off, nb_)
+    e5 = 0.0
+    e3 = 0.0
+    for i in range(m):
+        sc = atol + max(abs(phys[_PY, i]), abs(phys[_PNEW, i])) * rtol
+        e5 += (phys[_P5, i] / sc) ** 2
+        e3 += (phys[_P3, i] / sc) ** 2
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
-    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * n)
+    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * m)
 
 
-@nb.njit(nb.void(_MAT, _MAT, _F, _MAT), cache=True)
+@inline
 def _dense_coefficients(ys, k, h, coeffs):
     """The 7th-order dense output's coefficients of one accepted step (scipy's layout)."""
     for i in range(ys.shape[1]):
@@ -113,7 +160,7 @@ def _dense_coefficients(ys, k, h, coeffs):
             coeffs[3 + row, i] = h * acc
 
 
-@nb.njit(nb.void(_MAT, _MAT, _F, _MAT, _I), cache=True)
+@inline
 def _dense_sample(coeffs, ys, x, y_out, out_i):
     """y_out[out_i] at the step fraction x: the nested product of scipy's DOP853 output."""
     r = 1.0 - x
@@ -128,7 +175,7 @@ def _dense_sample(coeffs, ys, x, y_out, out_i):
         y_out[out_i, i] = ys[_Y, i] + acc
 
 
-@nb.njit(_INTEGRATE_SIG, cache=True)
+@jit(_INTEGRATE_SIG)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system,
               fixed_step, max_step, h_start, rejected_before):
     """Integrate from ``t0`` towards ``t_end``; return samples at ``t_out`` (sorted, > t0
@@ -151,9 +198,21 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ints, reals, ops, vecs = system
     n = y0.size
     k = np.zeros((_EXTENDED, n))
-    work = np.zeros((WORK_ROWS, ints[5]))
+    work = np.zeros((WORK_ROWS, ints[I_WIDTH]))
     ys = np.zeros((3, n))
-    ys[_Y] = y0
+    # element-wise copies: a whole-row assignment would compile numba's broadcasting
+    # machinery (~1 s of cold compile time)
+    for i in range(n):
+        ys[_Y, i] = y0[i]
+    # the error is measured in assumed-mode coordinates whatever the integrated ones, so a
+    # change of coordinates (amm.systems, VARIANT_MODAL) keeps the step sequence
+    basis = ints[I_BASIS]
+    nb_ = ints[I_N] if basis >= 0 else 0
+    phi = ops[max(basis, 0)]
+    off = n - 2 * nb_
+    phys = np.zeros((5, n))
+    err = np.zeros((2, n))
+    _to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
     scale = np.empty(n)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
@@ -163,9 +222,10 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     if h_start <= 0.0:
         # initial step (Hairer, Nørsett & Wanner §II.4); row 1 of k is free until stage 1
         for i in range(n):
-            scale[i] = atol + abs(ys[_Y, i]) * rtol
-        d0 = _rms(ys, _Y, scale)
-        d1 = _rms(k, 0, scale)
+            scale[i] = atol + abs(phys[_PY, i]) * rtol
+        d0 = _rms(phys, _PY, scale)
+        _to_assumed(k, 0, phys, _PF, phi, off, nb_)
+        d1 = _rms(phys, _PF, scale)
         h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
         h0 = min(h0, t_end - t0)
         for i in range(n):
@@ -174,7 +234,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         evaluations += 1
         for i in range(n):
             k[1, i] -= k[0, i]
-        d2 = _rms(k, 1, scale) / h0
+        _to_assumed(k, 1, phys, _PF, phi, off, nb_)
+        d2 = _rms(phys, _PF, scale) / h0
         if d1 <= 1e-15 and d2 <= 1e-15:
             h1 = max(1e-6, h0 * 1e-3)
         else:
@@ -214,7 +275,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             rhs(t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
             if s == _STAGES:
                 evaluations += _STAGES
-                error = _error_norm(ys, k, h, rtol, atol)
+                error = _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_)
                 if not np.isfinite(error):
                     if not _finite(ys, _NEW):
                         break
@@ -247,6 +308,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         for i in range(n):
             ys[_Y, i] = ys[_NEW, i]
             k[0, i] = k[_STAGES, i]
+            phys[_PY, i] = phys[_PNEW, i]
         h = fixed_step if fixed_step > 0.0 else h * factor
         steps += 1
         if not _finite(ys, _Y):
@@ -258,5 +320,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         if abs(tip) > bound:
             status = STATUS_BOUND
             break
-    return (y_out, out_i, status, t, steps, rejected, evaluations, ys[_Y].copy(), h,
+    y_stop = np.empty(n)
+    for i in range(n):
+        y_stop[i] = ys[_Y, i]
+    return (y_out, out_i, status, t, steps, rejected, evaluations, y_stop, h,
             previous_rejected)

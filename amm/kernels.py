@@ -9,16 +9,26 @@ operators, a handful of dot products and no allocation. The equations are those 
 All runs pass the same argument types — ``system = (ints, reals, ops, vecs)`` with an int64
 vector, a float64 vector, a float64 (k, n, n) stack and a float64 (k, n) stack — so numba
 compiles one specialization for every model. The model variant is dispatched once at the
-entry of each call; the loops themselves carry no flags.
+entry of each call; the loops themselves carry no flags. The variant bodies are inlined into
+:func:`rhs` at numba's IR level and :func:`rhs` is compiled without reference counting
+(:func:`jit`): what a call costs is then the algebra (measured, n = 5: 34 ns modal, 45 ns
+assumed-mode simplified, against 158 ns before).
+
+The default simplified variant, ``VARIANT_MODAL``, integrates the clamped modes q2 = Φη
+(ΦᵀM2Φ = I, ΦᵀK2Φ = Λ): M2⁻¹K2 is diagonal there and M2⁻¹G becomes ΦᵀGΦ, so a call does
+one n×n product instead of three. The residual variant is the same body with the high modes
+held quasi-static.
 """
 
 from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from numba.core import cpu as _cpu
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
-           "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "WORK_ROWS"]
+           "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
+           "WORK_ROWS", "jit", "inline"]
 
 from ._codes import (
     I_FREE,
@@ -33,23 +43,47 @@ from ._codes import (
     R_P1,
     R_SCHUR0,
     VARIANT_FULL,
+    VARIANT_MODAL,
     VARIANT_QUASI_STATIC,
     VARIANT_RESIDUAL,
     VARIANT_SIMPLIFIED,
     WORK_ROWS,
 )
 
+
+def jit(signature, refcounts: bool = True, wrapper: bool = True):
+    """``numba.njit`` as the maneuver kernels use it: eager (explicit signature), cached.
+
+    ``error_model="numpy"``: a float division by zero gives inf/nan, which the integrator's
+    finiteness check reports, instead of a raise path in the compiled code.
+    ``refcounts=False`` compiles without the runtime's reference counting, for a function
+    that neither allocates nor keeps an array: numba's pruning pass cannot remove the
+    incref/decref pair of each array argument once a function dispatches between several
+    inlined bodies, and those 14 atomic operations cost ~50 ns per call (measured on the
+    n = 5 modal right-hand side: 31 ns without, 86 ns with). Where numba no longer offers
+    the option (private ``_nrt``), the function is compiled as usual. ``wrapper=False``: no
+    CPython wrapper, for a function only compiled code calls (less to compile).
+    """
+    options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper)
+    if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
+        options["_nrt"] = False
+    return nb.njit(signature, **options)
+
+
+inline = nb.njit(inline="always", error_model="numpy")
+"""For helpers inlined into their compiled callers at numba's IR level: nothing of their own to
+compile or cache (they are typed inside the caller; a Python call compiles one lazily), and no
+call between compiled functions, whose error-status check would keep reference counting."""
+
+
 # Explicit signatures: one specialization each, whatever literal a caller passes (a literal
 # row index would otherwise compile a specialization of its own).
 _VEC, _MAT = nb.float64[::1], nb.float64[:, ::1]
 SYSTEM_TYPES = (nb.int64[::1], _VEC, nb.float64[:, :, ::1], _MAT)
-_VARIANT_SIG = nb.void(nb.float64, nb.float64, nb.boolean, _MAT, nb.int64, _MAT, nb.int64,
-                       _VEC, SYSTEM_TYPES[2], _MAT, _MAT, nb.int64, nb.int64)
 RHS_SIG = nb.void(nb.float64, _MAT, nb.int64, _MAT, nb.int64, *SYSTEM_TYPES, _MAT)
 
 
-@nb.njit(nb.types.UniTuple(nb.float64, 3)(nb.int64, nb.float64, nb.float64, nb.float64),
-         cache=True)
+@inline
 def hub_motion(kind: int, p0: float, p1: float, t: float):
     """(θ, θ̇, θ̈) of the prescribed spin-up, or (0, 0, torque) for the torque slew."""
     if kind == PROFILE_SPIN_UP:
@@ -66,7 +100,7 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
     return 0.0, 0.0, 0.0
 
 
-@nb.njit(_VARIANT_SIG, cache=True)
+@inline
 def _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
     """ops = (M2⁻¹G, M2⁻¹K2, G), vecs = (c2 = M2⁻¹V2ᵀ, K2 c2); G = M2 − cD."""
     q0, u0 = h, h + n
@@ -96,7 +130,7 @@ def _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, 
         out[row, u0 + i] = work[0, i] - vecs[0, i] * accel
 
 
-@nb.njit(_VARIANT_SIG, cache=True)
+@inline
 def _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
     """ops = (G, M1, M1⁻¹R, M1⁻¹K1, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, R, Rᵀ); vecs = (c2, M1⁻¹V1ᵀ, V1, V2)."""
     p0, v0, q0, u0 = h, h + n, h + 2 * n, h + 3 * n
@@ -160,7 +194,7 @@ def _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
         out[row, u0 + i] = work[5, i] - work[8, i] * accel
 
 
-@nb.njit(_VARIANT_SIG, cache=True)
+@inline
 def _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
     """q1 = θ̇² Φ diag(1/(λ − θ̇²)) ΦᵀV1ᵀ (the centrifugal stretch), u1 = 0.
 
@@ -211,61 +245,61 @@ def _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h
         out[row, u0 + i] = work[1, i] - work[3, i] * accel
 
 
-@nb.njit(nb.void(nb.float64, nb.float64, nb.boolean, _MAT, nb.int64, _MAT, nb.int64, _VEC,
-                 SYSTEM_TYPES[2], _MAT, _MAT, nb.int64, nb.int64, nb.int64), cache=True)
-def _residual(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, k, nh):
-    """Low bending modes integrated, high ones quasi-static (docs/theory/time-integration.md).
+@inline
+def _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, k, nh):
+    """The simplified model in clamped-mode coordinates, the k lowest modes integrated and the
+    nh above them held quasi-static (nh = 0: VARIANT_MODAL; nh > 0: VARIANT_RESIDUAL).
 
-    Coordinates: η (k low modes of K2φ = λM2φ, ΦᵀM2Φ = I). ops = (ΦₗᵀGΦₗ, ΦₕᵀGΦₗ);
-    vecs = (λₗ, vₗ = ΦₗᵀV2ᵀ, λₕ, vₕ). The high modes follow η_h = (θ̇² ΦₕᵀGΦₗηₗ − vₕθ̈)/λₕ;
-    they enter the hub row through Mθθ and the Coriolis term, solved by two fixed-point
-    passes (their weight there is ~1e-6 of J, so the second pass is at round-off).
+    Coordinates: η (modes of K2φ = λM2φ, ΦᵀM2Φ = I), q2 = Φη; G̃ = Φᵀ(M2 − cD)Φ, v = ΦᵀV2ᵀ.
+    The integrated modes follow η̈ = θ̇²G̃ₗₗη − Λₗη − vₗθ̈, the hub
+    (J0 − vₗ·vₗ + ηᵀG̃ₗₗη) θ̈ = τ − 2θ̇ (G̃ₗₗη)·η̇ − vₗ·(θ̇²G̃ₗₗη − Λₗη): one k×k product per call.
+    ops = (G̃ₗₗ, Φ for VARIANT_MODAL or G̃ₕₗ for the residual), vecs = (λₗ, vₗ, λₕ, vₕ).
+
+    The high modes follow η_h = (θ̇² G̃ₕₗηₗ − vₕθ̈)/λₕ (docs/theory/time-integration.md); they
+    enter the hub row through Mθθ and the Coriolis term, solved by two fixed-point passes
+    (their weight there is ~1e-6 of J, so the second pass is at round-off).
     """
     q0, u0 = h, h + k
     w2 = rate * rate
+    inertia = reals[R_SCHUR0]
+    coriolis = load = 0.0
     for i in range(k):
         s = 0.0
         for j in range(k):
             s += ops[0, i, j] * ys[yr, q0 + j]
-        work[0, i] = s
-    for i in range(nh):
-        sq = su = 0.0
-        for j in range(k):
-            sq += ops[1, i, j] * ys[yr, q0 + j]
-            su += ops[1, i, j] * ys[yr, u0 + j]
-        work[1, i] = sq
-        work[2, i] = su
-    for i in range(k):
-        work[3, i] = w2 * work[0, i] - vecs[0, i] * ys[yr, q0 + i]
+        a = w2 * s - vecs[0, i] * ys[yr, q0 + i]
+        work[0, i] = a
+        inertia += ys[yr, q0 + i] * s
+        coriolis += s * ys[yr, u0 + i]
+        load += vecs[1, i] * a
     accel = third
     if free:
-        inertia = reals[R_J0]
-        coriolis = 0.0
-        load = 0.0
-        participation = 0.0
-        for i in range(k):
-            inertia += ys[yr, q0 + i] * work[0, i]
-            coriolis += work[0, i] * ys[yr, u0 + i]
-            load += vecs[1, i] * work[3, i]
-            participation += vecs[1, i] * vecs[1, i]
-        accel = (third - 2.0 * rate * coriolis - load) / (inertia - participation)
-        for _ in range(2):
-            static = 0.0
-            static_rate = 0.0
+        accel = (third - 2.0 * rate * coriolis - load) / inertia
+        if nh > 0:
             for i in range(nh):
-                eta = (w2 * work[1, i] - vecs[3, i] * accel) / vecs[2, i]
-                static += eta * work[1, i]
-                static_rate += eta * work[2, i]
-            accel = ((third - 2.0 * rate * (coriolis + static_rate) - load)
-                     / (inertia + 2.0 * static - participation))
+                sq = su = 0.0
+                for j in range(k):
+                    sq += ops[1, i, j] * ys[yr, q0 + j]
+                    su += ops[1, i, j] * ys[yr, u0 + j]
+                work[1, i] = sq
+                work[2, i] = su
+            for _ in range(2):
+                static = 0.0
+                static_rate = 0.0
+                for i in range(nh):
+                    eta = (w2 * work[1, i] - vecs[3, i] * accel) / vecs[2, i]
+                    static += eta * work[1, i]
+                    static_rate += eta * work[2, i]
+                accel = ((third - 2.0 * rate * (coriolis + static_rate) - load)
+                         / (inertia + 2.0 * static))
         out[row, 0] = rate
         out[row, 1] = accel
     for i in range(k):
         out[row, q0 + i] = ys[yr, u0 + i]
-        out[row, u0 + i] = work[3, i] - vecs[1, i] * accel
+        out[row, u0 + i] = work[0, i] - vecs[1, i] * accel
 
 
-@nb.njit(RHS_SIG, cache=True)
+@jit(RHS_SIG, refcounts=False)
 def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """State derivative ``out[row] = f(t, ys[yr])``; ``work`` is (WORK_ROWS, n) scratch.
 
@@ -277,12 +311,11 @@ def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     if free:
         rate = ys[yr, 1]
         h = 2
-    if variant == VARIANT_SIMPLIFIED:
+    if variant == VARIANT_MODAL or variant == VARIANT_RESIDUAL:
+        _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n, ints[I_HIGH])
+    elif variant == VARIANT_SIMPLIFIED:
         _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
     elif variant == VARIANT_FULL:
         _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
     elif variant == VARIANT_QUASI_STATIC:
         _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
-    elif variant == VARIANT_RESIDUAL:
-        _residual(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n,
-                  ints[I_HIGH])

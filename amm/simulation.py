@@ -48,7 +48,7 @@ from .trajectory import Trajectory, elastic_energy, invariants
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
            "DEFAULT_MAX_STEPS", "StepBudgetError",
            "DIVERGENCE_MULTIPLE",
-           "AXIAL_TREATMENTS", "METHODS"]
+           "AXIAL_TREATMENTS", "COORDINATES", "METHODS"]
 
 DEFAULT_RTOL = 1e-8
 DEFAULT_ATOL = 1e-10
@@ -86,6 +86,7 @@ class StepBudgetError(ValueError):
                          f"beyond max_steps = {max_steps}; shorten t_end_s or raise max_steps")
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
+COORDINATES: tuple[str, ...] = ("modal", "assumed")
 METHODS: tuple[str, ...] = ("compiled", "scipy", "residual")
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
@@ -111,10 +112,12 @@ class _Model:
     i2: int
     tip_check: np.ndarray
     basis: ResidualBasis | None = None
+    phi: np.ndarray | None = None
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
-             axial: str, cutoff_rad_s: float | None = None) -> tuple[_Model, tuple]:
+             axial: str, cutoff_rad_s: float | None = None,
+             coordinates: str = "assumed") -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -137,10 +140,21 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
     n_state = hub + 2 * n1 + 2 * n
     omega_max = _highest_frequency(matrices, axial == "dynamic")
     variant = _VARIANT[axial]
+    modal = axial == "none" and coordinates == "modal"
+    if modal:
+        variant = kernels.VARIANT_MODAL
     system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
+    phi = system[2][1] if modal else None
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
-                   n_state - 2 * n, tip2), system)
+                   n_state - 2 * n, tip2 if phi is None else np.ascontiguousarray(phi.T @ tip2),
+                   phi=phi), system)
+
+
+def _from_modal(prepared: _Model, y: np.ndarray) -> np.ndarray:
+    """Modal-variant samples (θ, θ̇, η, η̇) back to (θ, θ̇, q2, u2): q2 = Φη, u2 = Φη̇."""
+    hub, n, phi = prepared.i2, prepared.phi.shape[0], prepared.phi
+    return np.hstack([y[:, :hub], y[:, hub:hub + n] @ phi.T, y[:, hub + n:] @ phi.T])
 
 
 def _expand_residual(prepared: _Model, system: tuple, maneuver: Maneuver, t: np.ndarray,
@@ -205,7 +219,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
              samples: int = DEFAULT_SAMPLES, fixed_step_s: float | None = None,
              max_steps: int = DEFAULT_MAX_STEPS,
              residual_cutoff_rad_s: float = DEFAULT_CUTOFF_RAD_S,
-             progress: Callable[[float], None] | None = None) -> Trajectory:
+             progress: Callable[[float], None] | None = None,
+             coordinates: str = "modal") -> Trajectory:
     """Fly a maneuver from rest and return the sampled trajectory.
 
     Parameters
@@ -248,6 +263,11 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     residual_cutoff_rad_s : float
         ``method="residual"`` only: modes of the non-rotating clamped beam above this
         frequency (rad/s) are quasi-static; default 150.
+    coordinates : {"modal", "assumed"}
+        Compiled simplified model only: integrate in the beam's clamped modes (q2 = Φη,
+        default: one n×n product per right-hand side instead of three) or in the assumed-mode
+        coordinates q2 themselves. Either way the error is measured on (θ, θ̇, q2, u2), so the
+        step sequence and the outputs agree to round-off (docs/theory/time-integration.md).
 
     Returns
     -------
@@ -258,6 +278,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         numerical failure, the trajectory is not an answer).
     """
     _check(maneuver, model, t_end_s, modes, full, axial, method, rtol, atol, samples)
+    check_choice(coordinates, "coordinates", COORDINATES)
     if fixed_step_s is not None:
         if method == "scipy":
             raise ValueError("fixed_step_s needs method='compiled' or 'residual'")
@@ -275,7 +296,9 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         if not cutoff > 0:
             raise ValueError(f"residual_cutoff_rad_s must be > 0, got {residual_cutoff_rad_s!r}")
     treatment = axial if full else "none"
-    prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff)
+    # scipy's reference integrates the equations of motion in q2 itself
+    prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
+                                coordinates if method == "compiled" else "assumed")
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:
@@ -297,6 +320,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     y_out = y_out[:filled]
     if prepared.basis is not None:
         y_out = _expand_residual(prepared, system, maneuver, times, y_out)
+    if prepared.phi is not None:
+        y_out = _from_modal(prepared, y_out)
     return _trajectory(satellite, prepared, maneuver, model, full, treatment, modes,
                        times, y_out, status, reason, t_stop, counts, wall, method)
 

@@ -98,7 +98,7 @@ def residual_system(matrices: ModalMatrices, free: bool, foam: float,
     vecs = [lam[low], v[low], lam[high], v[high]]
     kind, p0, p1 = kernel_code
     j0 = m.rigid_inertia
-    ints = np.array([kernels.VARIANT_RESIDUAL, int(free), kind, kept, nh, width],
+    ints = np.array([kernels.VARIANT_RESIDUAL, int(free), kind, kept, nh, width, -1],
                     dtype=np.int64)
     reals = np.array([p0, p1, j0 - v[low] @ v[low], j0], dtype=np.float64)
     return (ints, reals, _stack(ops, width, 2), _stack(vecs, width, 1)), basis
@@ -113,7 +113,9 @@ def compiled_system(matrices: ModalMatrices, variant: int, free: bool, foam: flo
     matrices : ModalMatrices
         With the axial matrices for the full and quasi-static variants.
     variant : int
-        One of ``kernels.VARIANT_*``.
+        ``VARIANT_SIMPLIFIED`` or ``VARIANT_MODAL`` (the same model in q2 or in its clamped
+        modes η, q2 = Φη), ``VARIANT_FULL`` or ``VARIANT_QUASI_STATIC``; the residual
+        variant is :func:`residual_system`.
     free : bool
         Free hub (torque) or prescribed hub rate.
     foam : float
@@ -128,7 +130,16 @@ def compiled_system(matrices: ModalMatrices, variant: int, free: bool, foam: flo
     m2_inv = np.linalg.inv(m.M2)
     c2 = m2_inv @ m.V2
     j0 = m.rigid_inertia
-    if variant == kernels.VARIANT_SIMPLIFIED:
+    basis, schur0 = -1, j0 - m.V2 @ c2
+    if variant == kernels.VARIANT_MODAL:
+        # q2 = Φη with ΦᵀM2Φ = I, ΦᵀK2Φ = Λ: G̃ = ΦᵀGΦ, v = ΦᵀV2ᵀ; Φ (ops[1]) is where the
+        # integrator maps states back to measure its error
+        lam, phi = bending_modes(m)
+        v = phi.T @ m.V2
+        ops = [phi.T @ g @ phi, phi]
+        vecs = [lam, v]
+        basis, schur0 = 1, j0 - v @ v
+    elif variant == kernels.VARIANT_SIMPLIFIED:
         ops = [m2_inv @ g, m2_inv @ m.K2, g]
         vecs = [c2, m.K2 @ c2]
     elif variant == kernels.VARIANT_FULL:
@@ -143,6 +154,6 @@ def compiled_system(matrices: ModalMatrices, variant: int, free: bool, foam: flo
     else:
         raise ValueError(f"unknown variant {variant!r}")
     kind, p0, p1 = kernel_code
-    ints = np.array([variant, int(free), kind, n, 0, max(n, 1)], dtype=np.int64)
-    reals = np.array([p0, p1, j0 - m.V2 @ c2, j0], dtype=np.float64)
+    ints = np.array([variant, int(free), kind, n, 0, max(n, 1), basis], dtype=np.int64)
+    reals = np.array([p0, p1, schur0, j0], dtype=np.float64)
     return ints, reals, _stack(ops, n, 2), _stack(vecs, n, 1)

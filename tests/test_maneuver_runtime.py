@@ -71,22 +71,46 @@ def test_sigint_during_a_compiled_run_exits_130_without_traceback():
                     reason="needs root and unshare for a read-only bind mount")
 def test_numba_cache_works_from_a_read_only_install(tmp_path):
     # a copy of the package on a read-only mount: numba falls back to its user-wide cache
-    # ($XDG_CACHE_HOME/numba); the second process loads every kernel instead of compiling
+    # ($XDG_CACHE_HOME/numba); the second process, flying a modal, a full and a residual
+    # maneuver, loads every compiled function instead of compiling it, one specialization each
     package = tmp_path / "pkg"
     shutil.copytree(ROOT / "amm", package / "amm",
                     ignore=shutil.ignore_patterns("__pycache__"))
     cache_home = tmp_path / "cache"
-    probe = ("import amm.compiled as c; print(sum(c.integrate.stats.cache_hits.values()), "
-             "sum(c.integrate.stats.cache_misses.values()), c.integrate._cache._cache_path)")
+    (tmp_path / "probe.py").write_text(
+        "import amm\n"
+        "from amm import compiled as c, kernels as k\n"
+        "from amm.maneuvers import SpinUp, TorqueSlew\n"
+        "from amm.simulation import simulate\n"
+        "sat = amm.PAPER_SATELLITE\n"
+        "simulate(sat, TorqueSlew(300.0, 15.0), 'foam', 0.5, samples=5)\n"
+        "simulate(sat, SpinUp(1.0, 20.0), 'foam', 0.05, full=True, samples=5)\n"
+        "simulate(sat, TorqueSlew(300.0, 15.0), 'foam', 0.5, modes=8, method='residual')\n"
+        "fs = (k.rhs, c._to_assumed, c.integrate)\n"
+        "print(sum(sum(f.stats.cache_hits.values()) for f in fs),\n"
+        "      sum(sum(f.stats.cache_misses.values()) for f in fs),\n"
+        "      c.integrate._cache._cache_path, max(len(f.signatures) for f in fs))\n")
     script = (f"mount --bind {package} {package} && mount -o remount,bind,ro {package} && "
-              f"{sys.executable} -c '{probe}'")
+              f"{sys.executable} {tmp_path / 'probe.py'}")
     env = {k: v for k, v in os.environ.items() if k != "NUMBA_CACHE_DIR"}
     env.update(PYTHONPATH=str(package), XDG_CACHE_HOME=str(cache_home), HOME=str(tmp_path))
     runs = [subprocess.run(["unshare", "-m", "sh", "-c", script], env=env, cwd=tmp_path,
                            capture_output=True,
                            text=True, timeout=300, check=True).stdout.split()
             for _ in range(2)]
-    (hits1, misses1, path1), (hits2, misses2, path2) = runs
-    assert (hits1, misses1) == ("0", "1") and (hits2, misses2) == ("1", "0")
+    (hits1, misses1, path1, kinds1), (hits2, misses2, path2, kinds2) = runs
+    assert (hits1, misses1) == ("0", "3") and (hits2, misses2) == ("3", "0")
+    assert kinds1 == kinds2 == "1"
     assert path1 == path2 and path1.startswith(str(cache_home))
     assert not list((package / "amm").glob("__pycache__/*.nbi"))
+
+
+@pytest.mark.slow
+def test_start_bench_measures_cold_and_warm_processes():
+    # the bench's start rows: an empty cache compiles, the filled one loads (CPU seconds are
+    # measured there, not asserted here beyond their order), one specialization per function
+    from compare.bench.compile_time import start_timing
+
+    start = start_timing(repeat=1)
+    assert start.specializations == {"rhs": 1, "integrate": 1}
+    assert start.numpy_cpu_s < start.warm_cpu_s < start.cold_cpu_s

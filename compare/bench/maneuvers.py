@@ -89,11 +89,14 @@ def baseline_rows(repeat: int = 3, compiled_repeat: int = 7) -> list[WorkPrecisi
         error = float(np.abs(run.tip_deflection_m - reference.tip_deflection_m).max())
         rows.append(WorkPrecisionRow(label, 5, "scipy", "rtol 1e-08", error, run.steps,
                                      run.evaluations, run.wall_s))
-    rows.append(_row("compiled DOP853", reference, _best(compiled_repeat), "rtol 1e-08"))
+    rows.append(_row("compiled DOP853, assumed-mode coordinates", reference,
+                     _best(compiled_repeat, coordinates="assumed"), "rtol 1e-08"))
+    rows.append(_row("compiled DOP853, modal coordinates (default)", reference,
+                     _best(compiled_repeat), "rtol 1e-08"))
     return rows
 
 
-@nb.njit(cache=True)
+@nb.njit  # not cached, compiled when the bench runs: nothing of it at import
 def _rhs_loop(ys, out, ints, reals, ops, vecs, work, count):
     acc = 0.0
     for i in range(count):
@@ -103,9 +106,11 @@ def _rhs_loop(ys, out, ints, reals, ops, vecs, work, count):
     return acc
 
 
-def kernel_ns_per_call(count: int = 200_000, repeat: int = 5) -> float:
+def kernel_ns_per_call(count: int = 200_000, repeat: int = 5,
+                       coordinates: str = "modal") -> float:
     """The compiled right-hand side alone (simplified, n = 5, free hub), ns per call."""
-    prepared, system = _prepare(amm.PAPER_SATELLITE, CASE, "foam", 5, "none")
+    prepared, system = _prepare(amm.PAPER_SATELLITE, CASE, "foam", 5, "none",
+                                coordinates=coordinates)
     ys = np.full((1, prepared.n_state), 0.01)
     out = np.zeros((1, prepared.n_state))
     work = np.zeros((kernels.WORK_ROWS, int(system[0][5])))
@@ -168,13 +173,21 @@ def bench_markdown() -> str:
              "Tip error: max |v(L)| difference at 401 samples against a compiled run at rtol "
              "1e-13. Wall: best of 3 (scripts) and 7 (compiled) in this process.", ""]
     lines += _table(base)
-    lines += ["", "| speed-up of the compiled run over | ratio |", "|---|---:|"]
+    lines += ["", "| speed-up of the compiled run (modal) over | ratio |", "|---|---:|"]
     for row in base[:-1]:
         lines.append(f"| {row.label} | {row.wall_s / compiled_run.wall_s:.0f}x |")
-    lines += ["", f"Compiled right-hand side alone (n = 5, free hub): "
-              f"{kernel_ns_per_call():.0f} ns per call; the compiled run's "
-              f"{compiled_run.ns_per_evaluation:.0f} ns per evaluation include the DOP853 "
-              "stages, error control and dense output.", ""]
+    lines += ["", "Right-hand side against the integrator, per evaluation (n = 5, free hub). "
+              "RHS: the compiled `rhs` alone in a compiled loop of 200 000 calls (best of 5). "
+              "Integrator: the run's wall time per evaluation minus the RHS, i.e. the "
+              "DOP853 stage combinations, error norm, dense output and checks.", "",
+              "| coordinates | run (ns / evaluation) | RHS (ns / call) | integrator (ns / "
+              "evaluation) | RHS / integrator |", "|---|---:|---:|---:|---:|"]
+    for row, coordinates in ((base[-2], "assumed"), (base[-1], "modal")):
+        kernel = kernel_ns_per_call(coordinates=coordinates)
+        integrator = row.ns_per_evaluation - kernel
+        lines.append(f"| {coordinates} | {row.ns_per_evaluation:.0f} | {kernel:.0f} | "
+                     f"{integrator:.0f} | {kernel / integrator:.2f} |")
+    lines += [""]
     lines += ["## Work-precision, compiled DOP853, n = 5", ""]
     lines += _table(work_precision())
     lines += ["", "## Stiff cases: many modes and the full model", "",
@@ -192,4 +205,24 @@ def bench_markdown() -> str:
               "|---:|---:|---:|---:|",
               f"| {len(batch)} | {per_case * 1e3:.1f} | {single.wall_s * 1e3:.1f} | "
               f"{per_case / single.wall_s:.2f} |"]
+    lines += _start_lines()
     return "\n".join(lines)
+
+
+def _start_lines() -> list[str]:
+    from compare.bench.compile_time import start_timing
+
+    start = start_timing()
+    kinds = ", ".join(f"{name}: {count}" for name, count in start.specializations.items())
+    return ["", "## Start: every compiled maneuver path in a fresh process", "",
+            "One short run of each path (simplified modal and assumed-mode, full with the "
+            "axial field integrated and quasi-static, residual; torque slew and spin-up) in "
+            "a new process; CPU seconds (user + system). Cold: empty `NUMBA_CACHE_DIR` "
+            "(best of 2); warm: the same cache again.", "",
+            "| process | CPU (s) | × `python -c \"import numpy\"` |", "|---|---:|---:|",
+            f"| cold (compiles every kernel) | {start.cold_cpu_s:.2f} | "
+            f"{start.cold_over_numpy:.0f} |",
+            f"| warm (numba's cache) | {start.warm_cpu_s:.2f} | "
+            f"{start.warm_cpu_s / start.numpy_cpu_s:.0f} |",
+            f"| `python -c \"import numpy\"` | {start.numpy_cpu_s:.2f} | 1 |", "",
+            f"Specializations after all paths: {kinds} (one each).", ""]
