@@ -28,8 +28,8 @@ from scipy.integrate._ivp import dop853_coefficients as _tableau
 from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
 from .kernels import SYSTEM_TYPES, hub_motion, inline, jit, rhs
 
-__all__ = ["integrate", "hub_motion", "STATUS_OK", "STATUS_BOUND", "STATUS_NONFINITE",
-           "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
+__all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
+           "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
 
 _A = np.ascontiguousarray(_tableau.A, dtype=np.float64)
 _C = np.ascontiguousarray(_tableau.C, dtype=np.float64)
@@ -56,17 +56,8 @@ _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.bool
 
 _Y, _STAGE, _NEW = 0, 1, 2   # rows of the state buffer: accepted state, stage, step result
 # rows of the buffer the error is measured in (the assumed-mode coordinates): y, y_new, the
-# 5th- and 3rd-order error estimates, and a spare row for the initial step's derivatives
-_PY, _PNEW, _P5, _P3, _PF = 0, 1, 2, 3, 4
-
-
-@inline
-def _rms(x, row, scale):
-    acc = 0.0
-    n = scale.size
-    for i in range(n):
-        acc += (x[row, i] / scale[i]) ** 2
-    return np.sqrt(acc / n)
+# 5th- and 3rd-order error estimates
+_PY, _PNEW, _P5, _P3 = 0, 1, 2, 3
 
 
 @inline
@@ -183,9 +174,10 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
 
     ``system`` is the ``(ints, reals, ops, vecs)`` tuple of :func:`amm.systems.compiled_system`.
     ``i2`` is where the transverse coordinates start in the state: the tip is
-    ``tip2 · y[i2:i2 + tip2.size]``. ``h_start > 0`` resumes a run with that step size (and
-    ``rejected_before``, whether its last step attempt was rejected); 0 picks the initial
-    step (Hairer, Nørsett & Wanner §II.4). At most ``max_steps`` steps are taken.
+    ``tip2 · y[i2:i2 + tip2.size]``. The first step is ``h_start`` (> 0: :func:`initial_step`
+    at a segment's start, the step a previous chunk ended with when resuming, with
+    ``rejected_before``, whether its last step attempt was rejected). At most ``max_steps``
+    steps are taken.
 
     Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations, y_stop, h_next,
     rejected_last)``: rows of ``y_out`` past ``filled`` are unset because the call stopped at
@@ -210,39 +202,14 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     nb_ = ints[I_N] if basis >= 0 else 0
     phi = ops[max(basis, 0)]
     off = n - 2 * nb_
-    phys = np.zeros((5, n))
+    phys = np.zeros((4, n))
     err = np.zeros((2, n))
     _to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
-    scale = np.empty(n)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
     rhs(t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
     evaluations = 1
     h = h_start
-    if h_start <= 0.0:
-        # initial step (Hairer, Nørsett & Wanner §II.4); row 1 of k is free until stage 1
-        for i in range(n):
-            scale[i] = atol + abs(phys[_PY, i]) * rtol
-        d0 = _rms(phys, _PY, scale)
-        _to_assumed(k, 0, phys, _PF, phi, off, nb_)
-        d1 = _rms(phys, _PF, scale)
-        h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
-        h0 = min(h0, t_end - t0)
-        for i in range(n):
-            ys[_STAGE, i] = ys[_Y, i] + h0 * k[0, i]
-        rhs(t0 + h0, ys, _STAGE, k, 1, ints, reals, ops, vecs, work)
-        evaluations += 1
-        for i in range(n):
-            k[1, i] -= k[0, i]
-        _to_assumed(k, 1, phys, _PF, phi, off, nb_)
-        d2 = _rms(phys, _PF, scale) / h0
-        if d1 <= 1e-15 and d2 <= 1e-15:
-            h1 = max(1e-6, h0 * 1e-3)
-        else:
-            h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
-        h = min(100.0 * h0, h1, t_end - t0)
-        if fixed_step > 0.0:
-            h = fixed_step
 
     t = t0
     out_i = 0
@@ -325,3 +292,49 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         y_stop[i] = ys[_Y, i]
     return (y_out, out_i, status, t, steps, rejected, evaluations, y_stop, h,
             previous_rejected)
+
+
+def initial_step(y0: np.ndarray, t0: float, t_end: float, rtol: float, atol: float,
+                 system: tuple) -> float:
+    """The first step of an integration from (t0, y0) (Hairer, Nørsett & Wanner §II.4, as in
+    scipy's DOP853), with the norms taken on the assumed-mode state like the error's.
+
+    Computed here in Python (two calls of the compiled right-hand side, a few µs): inside
+    :func:`integrate` it would cost ~0.3 s of its cold compile for something done once per
+    segment.
+    """
+    ints, _, ops, _ = system
+    n = y0.size
+    work = np.zeros((WORK_ROWS, int(ints[I_WIDTH])))
+    ys = np.zeros((2, n))
+    ys[0] = y0
+    f = np.zeros((2, n))
+    rhs(t0, ys, 0, f, 0, *system, work)
+    basis = int(ints[I_BASIS])
+    hub, phi = n, None
+    if basis >= 0:
+        phi = ops[basis, :ints[I_N], :ints[I_N]]
+        hub = n - 2 * phi.shape[0]
+
+    def assumed(x: np.ndarray) -> np.ndarray:
+        if phi is None:
+            return x
+        m = phi.shape[0]
+        return np.concatenate([x[:hub], phi @ x[hub:hub + m], phi @ x[hub + m:]])
+
+    scale = atol + np.abs(assumed(y0)) * rtol
+
+    def rms(x: np.ndarray) -> float:
+        return float(np.sqrt(np.mean((assumed(x) / scale) ** 2)))
+
+    d0, d1 = rms(y0), rms(f[0])
+    h0 = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    h0 = min(h0, t_end - t0)
+    ys[1] = y0 + h0 * f[0]
+    rhs(t0 + h0, ys, 1, f, 1, *system, work)
+    d2 = rms(f[1] - f[0]) / h0
+    if d1 <= 1e-15 and d2 <= 1e-15:
+        h1 = max(1e-6, h0 * 1e-3)
+    else:
+        h1 = (0.01 / max(d1, d2)) ** (1.0 / 8.0)
+    return min(100.0 * h0, h1, t_end - t0)

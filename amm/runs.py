@@ -113,7 +113,9 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
         lo = 0 if index == 0 else np.searchsorted(t_out, a, side="right")
         hi = np.searchsorted(t_out, b, side="right")
         samples = t_out[lo:hi]
-        t, h, rejected_last = a, 0.0, False
+        t, rejected_last = a, False
+        h = fixed if fixed > 0.0 else compiled.initial_step(y, a, b, rtol, atol, system)
+        evaluations += 0 if fixed > 0.0 else 2
         while True:
             allowance = min(chunk, max_steps - steps)
             (y_seg, filled, status, t_stop, s, r, e, y_stop, h,

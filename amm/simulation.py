@@ -310,7 +310,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                            float(atol), 1, prepared.tip_check, prepared.i2, bound, system, 0.0,
-                           prepared.max_step_s, 0.0, False)
+                           prepared.max_step_s, 1e-9, False)
     start = time.perf_counter()
     y_out, filled, status, t_stop, counts, reason, stop_time = runner(
         prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model,
