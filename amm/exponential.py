@@ -41,7 +41,7 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
-SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _IVEC)
+SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _IVEC, _VEC)
 _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
     nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
@@ -90,10 +90,12 @@ class ModalSplit:
         self.hub_load = np.zeros(m) if hub_load is None else np.ascontiguousarray(hub_load)
 
     def as_tuple(self) -> tuple:
-        """The tuple passed to :func:`integrate`."""
+        """The tuple passed to :func:`integrate`, for one run: its last entry is the step
+        controller's memory (the previous step's error), which :func:`integrate` reads and
+        leaves for the next chunk, so a run in chunks takes the steps of one call."""
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 self.spin, self.hub_row, self.hub_load,
-                np.array([int(self.lean)], dtype=np.int64))
+                np.array([int(self.lean)], dtype=np.int64), np.ones(1))
 
 
 def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
@@ -349,7 +351,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
     ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike.
     """
-    mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, lean_flag = split
+    (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, lean_flag,
+     memory) = split
     ints, reals, ops, vecs = system
     lean = lean_flag[0] != 0
     m = mu.size
@@ -386,6 +389,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     y_old = np.zeros((1, n))
     error_modal = np.zeros((1, 2 * m))
     error_physical = np.zeros((1, n))
+    error_time_physical = np.zeros(n)
     for i in range(n):
         y_old[0, i] = y0[i]
     h = h_start
@@ -404,6 +408,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     evaluations = 0
     status = STATUS_OK
     previous_rejected = rejected_before
+    previous_error = memory[0]
     # s = −1 evaluates N1 at the start; s = 0…3 the stages 2–5; s = 4 the result and N there
     # (the next step's N1): one call site, so the load is compiled once
     s = -1
@@ -462,19 +467,33 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 interpolated = (-0.125 * loads[0, k] + 0.75 * loads[4, k]
                                 + 0.375 * loads[3, k])
                 error_time[0, r * m + k] = h * defect[r, k] * (loads[6, k] - interpolated)
-        _to_physical(modal, 2, psi, positions, velocities, y_new, 0)
-        error = 0.0
+        # the new state and both estimates in physical coordinates, in one pass over Ψ
+        for i in range(m):
+            x = v = ex = ev = tx = tv = 0.0
+            for j in range(m):
+                p_ij = psi[i, j]
+                x += p_ij * modal[2, j]
+                v += p_ij * modal[2, m + j]
+                ex += p_ij * error_modal[0, j]
+                ev += p_ij * error_modal[0, m + j]
+                tx += p_ij * error_time[0, j]
+                tv += p_ij * error_time[0, m + j]
+            y_new[0, positions[i]] = x
+            y_new[0, velocities[i]] = v
+            error_physical[0, positions[i]] = ex
+            error_physical[0, velocities[i]] = ev
+            error_time_physical[positions[i]] = tx
+            error_time_physical[velocities[i]] = tv
         finite = True
+        embedded_norm = 0.0
+        defect_norm = 0.0
         for i in range(n):
             if not np.isfinite(y_new[0, i]):
                 finite = False
-        for estimate in (error_modal, error_time):
-            _to_physical(estimate, 0, psi, positions, velocities, error_physical, 0)
-            norm = 0.0
-            for i in range(n):
-                sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
-                norm += (error_physical[0, i] / sc) ** 2
-            error = max(error, np.sqrt(norm / n))
+            sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
+            embedded_norm += (error_physical[0, i] / sc) ** 2
+            defect_norm += (error_time_physical[i] / sc) ** 2
+        error = np.sqrt(max(embedded_norm, defect_norm) / n)
         if not finite:
             status = STATUS_NONFINITE
             break
@@ -511,7 +530,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 modal[1, m + k] = v
             _to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
             out_i += 1
-        factor = 5.0 if error == 0.0 else min(5.0, 0.9 * error ** (-0.25))
+        # PI control (Gustafsson): the estimate is noisy from step to step; the previous
+        # step's error damps the reaction (measured: a quarter of the steps rejected without)
+        factor = 5.0 if error == 0.0 else min(
+            5.0, 0.9 * error ** (-0.7 / 4.0) * previous_error ** (0.4 / 4.0))
+        previous_error = max(error, 1e-4)
         if previous_rejected:
             factor = min(1.0, factor)
         previous_rejected = False
@@ -530,6 +553,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         if abs(deflection) > bound:
             status = STATUS_BOUND
             break
+    memory[0] = previous_error
     return (y_out, out_i, status, t, steps, rejected, evaluations, y_old[0].copy(), h,
             previous_rejected)
 

@@ -370,9 +370,10 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     if method == "exponential":
         from . import exponential
 
+        # (with its own controller memory: the run's starts fresh)
         exponential.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                               float(atol), 1, prepared.tip_check, prepared.i2, bound, system,
-                              prepared.split, 0.0, 1.0, 0.0, False)
+                              prepared.split[:-1] + (np.ones(1),), 0.0, 1.0, 0.0, False)
     elif method != "scipy":
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),

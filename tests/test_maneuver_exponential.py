@@ -65,10 +65,10 @@ def test_lean_load_equals_the_kernel_path(maneuver):
     prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", method="exponential")
     lean = prepared.split
     general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8],
-                          np.zeros(1, dtype=np.int64))
+                          np.zeros(1, dtype=np.int64), np.ones(1))
     t_out = np.linspace(0.0, 12.0, 25)
     results = []
-    for split in (lean, general):
+    for split in (lean[:-1] + (np.ones(1),), general):
         out = exponential.integrate(np.zeros(prepared.n_state), 0.0, 12.0, t_out, 1e-9, 1e-11,
                                     100000, prepared.tip_check, prepared.i2, 1e3, system,
                                     split, 0.0, prepared.max_step_s, 0.0, False)
