@@ -11,45 +11,9 @@ full / simplified — against the fastest n = 5 run of any method, and against D
 
 from __future__ import annotations
 
-import math
-from dataclasses import dataclass
+from compare.studies.integrators import Family, StiffRun, fly_families, target_ratios
 
-import numpy as np
-
-import amm
-from amm.maneuvers import TorqueSlew
-from amm.simulation import simulate
-
-__all__ = ["Family", "StiffRun", "FAMILIES", "fly_families", "cheapest", "target_ratios",
-           "stiff_markdown", "ERROR_LEVELS_M"]
-
-CASE = TorqueSlew(300.0, 15.0)
-T_END = 40.0
-SAMPLES = 401
-ERROR_LEVELS_M = (1e-6, 1e-7, 1e-8)
-
-
-@dataclass(frozen=True)
-class Family:
-    """One integrator on one model, flown at ``rtols``."""
-
-    label: str
-    modes: int
-    full: bool
-    method: str
-    rtols: tuple[float, ...]
-    options: tuple[tuple[str, float], ...] = ()
-
-
-@dataclass(frozen=True)
-class StiffRun:
-    """One run of a family: tolerance, tip error against the reference (m), cost."""
-
-    family: str
-    rtol: float
-    tip_error_m: float
-    steps: int
-    wall_s: float
+__all__ = ["FAMILIES", "stiff_markdown"]
 
 
 FAMILIES = (
@@ -66,65 +30,6 @@ FAMILIES = (
 )
 
 
-def _fly(modes: int, full: bool, **options):
-    return simulate(amm.PAPER_SATELLITE, CASE, "foam", T_END, modes=modes, full=full,
-                    samples=SAMPLES, **options)
-
-
-def fly_families(families=FAMILIES, repeat: int = 3) -> list[StiffRun]:
-    """Every family at every tolerance (atol = 1e-2 rtol), best wall of ``repeat``."""
-    references = {}
-    runs = []
-    for family in families:
-        key = (family.modes, family.full)
-        if key not in references:
-            references[key] = _fly(family.modes, family.full, rtol=1e-11, atol=1e-13,
-                                   method="compiled")
-        reference = references[key]
-        # DOP853 on a stiff model is bound by stability: one repeat says what it costs
-        times = 1 if family.method == "compiled" and (family.full or family.modes > 10) \
-            else repeat
-        for rtol in family.rtols:
-            best = None
-            for _ in range(times):
-                run = _fly(family.modes, family.full, rtol=rtol, atol=rtol * 1e-2,
-                           method=family.method, **dict(family.options))
-                if best is None or run.wall_s < best.wall_s:
-                    best = run
-            error = float(np.max(np.abs(best.tip_deflection_m - reference.tip_deflection_m)))
-            runs.append(StiffRun(family.label, rtol, error, best.steps, best.wall_s))
-    return runs
-
-
-def cheapest(runs: list[StiffRun], labels, level_m: float) -> StiffRun | None:
-    """The fastest run among the families ``labels`` whose tip error is <= ``level_m``."""
-    meeting = [r for r in runs if r.family in labels and r.tip_error_m <= level_m]
-    return min(meeting, key=lambda r: r.wall_s) if meeting else None
-
-
-def target_ratios(runs: list[StiffRun]) -> list[tuple[float, str, StiffRun | None,
-                                                      StiffRun | None, float]]:
-    """(level, comparison, run, baseline, ratio) for n = 40 / n = 5 and full / simplified.
-
-    The baseline is the fastest n = 5 simplified run of any method meeting the level, and
-    separately DOP853 n = 5; the compared run is the fastest of its model meeting the level.
-    """
-    n5_any = ("DOP853, simplified n = 5", "exponential, simplified n = 5")
-    n5_dop = ("DOP853, simplified n = 5",)
-    n40 = ("exponential, simplified n = 40", "DOP853, simplified n = 40",
-           "residual DOP853 (modes above 1000 rad/s quasi-static), simplified n = 40")
-    full = ("exponential, full n = 5", "DOP853, full n = 5")
-    rows = []
-    for level in ERROR_LEVELS_M:
-        for name, labels in (("n = 40 / n = 5", n40), ("full / simplified", full)):
-            run = cheapest(runs, labels, level)
-            for base_name, base_labels in (("fastest n = 5", n5_any), ("DOP853 n = 5", n5_dop)):
-                base = cheapest(runs, base_labels, level)
-                ratio = run.wall_s / base.wall_s if run and base else math.nan
-                rows.append((level, f"{name} (vs {base_name})", run, base, ratio))
-    return rows
-
-
 def _describe(run: StiffRun | None) -> str:
     if run is None:
         return "none meets it"
@@ -133,7 +38,7 @@ def _describe(run: StiffRun | None) -> str:
 
 def stiff_markdown(runs: list[StiffRun] | None = None) -> str:
     """The work-precision table of every family and the target ratios, as Markdown."""
-    runs = fly_families() if runs is None else runs
+    runs = fly_families(FAMILIES) if runs is None else runs
     lines = ["## Stiff maneuvers: exponential integrator against DOP853", "",
              "τ0 = 300 N·m FOAM slew, 0–40 s. Tip error: max |v(L)| difference at 401 samples "
              "against DOP853 at rtol 1e-11 on the same model. Wall: best of 3 (1 for DOP853 "

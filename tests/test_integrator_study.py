@@ -1,11 +1,11 @@
-"""The stiff bench's reading at equal tip error (compare.bench.stiff): pure logic on given
+"""The reading at equal tip error of the integrator study (compare.studies.integrators): pure logic on given
 runs, no timing."""
 
 from __future__ import annotations
 
 import math
 
-from compare.bench.stiff import StiffRun, cheapest, target_ratios
+from compare.studies.integrators import StiffRun, cheapest, target_ratios
 
 RUNS = [
     StiffRun("DOP853, simplified n = 5", 1e-6, 1e-7, 100, 0.002),
