@@ -99,11 +99,13 @@ flight), minutes at n = 40. A run whose estimate exceeds it is refused up front
 class StepBudgetError(ValueError):
     """The run's estimated step count exceeds ``max_steps``: refused before it starts."""
 
-    def __init__(self, estimate: int, max_steps: int, t_end_s: float, step_s: float):
+    def __init__(self, estimate: int, max_steps: int, t_end_s: float, step_s: float,
+                 cap_reason: str = "the fastest mode's stability"):
         self.estimate, self.max_steps, self.t_end_s, self.step_s = (estimate, max_steps,
                                                                     t_end_s, step_s)
+        self.cap_reason = cap_reason
         super().__init__(f"t_end_s = {t_end_s:g} s needs at least {estimate} steps (the step "
-                         f"is capped at {step_s:.3g} s by the fastest mode's stability), "
+                         f"is capped at {step_s:.3g} s by {cap_reason}), "
                          f"beyond max_steps = {max_steps}; shorten t_end_s or raise max_steps")
 
 AXIAL_TREATMENTS: tuple[str, ...] = ("quasi-static", "dynamic")
@@ -363,7 +365,9 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:
-        raise StepBudgetError(estimate, int(max_steps), t_end, prepared.max_step_s)
+        reason = ("the resolution of the lowest axial mode" if prepared.split is not None
+                  else "the fastest mode's stability")
+        raise StepBudgetError(estimate, int(max_steps), t_end, prepared.max_step_s, reason)
     t_out = np.linspace(0.0, t_end, int(samples))
     bound = DIVERGENCE_MULTIPLE * satellite.length
     runner = run_scipy if method == "scipy" else run_compiled

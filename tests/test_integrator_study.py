@@ -1,5 +1,5 @@
-"""The reading at equal tip error of the integrator study (compare.studies.integrators): pure logic on given
-runs, no timing."""
+"""The integrator study's reading at equal tip error (compare.studies.integrators): pure
+logic on given runs, no timing."""
 
 from __future__ import annotations
 

@@ -63,7 +63,7 @@ def _simulate(args: argparse.Namespace) -> str:
     def refused(exc: StepBudgetError) -> UsageError:
         return UsageError(
             f"flexsat: error: --t-end {t_end:g} s needs at least {exc.estimate} steps "
-            f"(step capped at {exc.step_s:.3g} s by the fastest mode's stability), beyond "
+            f"(step capped at {exc.step_s:.3g} s by {exc.cap_reason}), beyond "
             f"the budget of {max_steps}: shorten --t-end or raise --max-steps")
 
     try:
