@@ -62,11 +62,16 @@ def test_the_scipy_reference_has_a_step_budget_too():
 
 
 @pytest.mark.slow
-def test_sigint_during_a_compiled_run_exits_130_without_traceback():
+@pytest.mark.parametrize("run", [
+    ["--integrator", "compiled", "--modes", "40", "--t-end", "1000"],
+    ["--integrator", "exponential", "--full", "--modes", "5", "--t-end", "20000"]],
+    ids=["dop853", "exponential"])
+def test_sigint_during_a_compiled_run_exits_130_without_traceback(run):
+    # both runs last well over a minute: the signal lands inside the integration
     env = dict(os.environ)
     proc = subprocess.Popen(
         [sys.executable, "-m", "compare.cli.app", "simulate", "torque", "--model", "foam",
-         "--modes", "40", "--t-end", "1000", "--max-steps", "100000000"],
+         *run, "--max-steps", "100000000"],
         cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(8.0)  # imports, cache load, then well inside the integration
     proc.send_signal(signal.SIGINT)
@@ -121,5 +126,6 @@ def test_start_bench_measures_cold_and_warm_processes():
     from compare.bench.compile_time import start_timing
 
     start = start_timing(repeat=1)
-    assert start.specializations == {"rhs": 1, "integrate": 1}
+    assert start.specializations == {"amm.kernels.rhs": 1, "amm.compiled.integrate": 1,
+                                     "amm.exponential.integrate": 1}
     assert start.numpy_cpu_s < start.warm_cpu_s < start.cold_cpu_s
