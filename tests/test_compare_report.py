@@ -229,3 +229,25 @@ def test_model_studies_meet_their_targets_in_the_report(report):
     assert all(abs(e - 2) < 0.01 for e in exponents)
     selection = load(summary, "selection.json")["selection_summary"]
     assert selection["within_tolerance"] == selection["answered"] > 0
+
+
+@pytest.mark.slow
+def test_model_studies_split_into_tasks_equal_the_section_computed_whole(report):
+    # the report runs the full-model, bases and selection studies as separate tasks (in two
+    # processes) and lays them out together: the numbers must be those of one serial call
+    # with the same BLAS threads (one: other thread counts sum in another order and move the
+    # last digits)
+    from compare.report.models_section import models_section
+    from compare.report.schedule import single_blas_thread
+
+    _, summary = report
+    with single_blas_thread():
+        whole = models_section(quick=True)
+    assert load(summary, "models.json") == {**as_json(whole.payload),
+                                            "provenance": load(summary, "models.json")
+                                            ["provenance"]}
+    untimed = ("time_s", "largest_time_s", "paper_n5_time_s")
+    written = load(summary, "selection.json")["selection_rows"]
+    expected = as_json(whole.timed_payload)["selection_rows"]
+    assert [{k: v for k, v in r.items() if k not in untimed} for r in written] == \
+        [{k: v for k, v in r.items() if k not in untimed} for r in expected]

@@ -264,6 +264,20 @@ def run_section(run: dict) -> list[str]:
               f"({run['machine']['processor'] or run['machine']['machine']})",
               f"- settings: `{run['settings']['name']}` — "
               + ", ".join(f"{k} = {v}" for k, v in run["settings"].items() if k != "name"),
-              "- wall time by section (s): "
-              + ", ".join(f"{k} {v:.2f}" for k, v in run["timings_s"].items()), ""]
+              _wall_line(run),
+              "- wall time by task (s"
+              + ("; * in the second process" if run.get("processes", 1) > 1 else "") + "): "
+              + ", ".join(f"{k}{'*' if run.get('task_process', {}).get(k) else ''} {v:.2f}"
+                          for k, v in run["timings_s"].items() if k != "total"), ""]
     return lines
+
+
+def _wall_line(run: dict) -> str:
+    total = run["timings_s"]["total"]
+    since = run.get("process_start_to_report_s")
+    processes = run.get("processes", 1)
+    return (f"- wall time of this report: {total:.2f} s for the studies, figures and data on "
+            f"{processes} process{'es' if processes > 1 else ''}"
+            + ("" if since is None else
+               f"; {since:.2f} s from the start of the process (Python start-up and imports "
+               "included)") + ".")

@@ -15,14 +15,16 @@ from __future__ import annotations
 from dataclasses import asdict, dataclass
 
 from compare.selection.validation import (
+    ValidationRow,
     validate_selection,
     validation_markdown,
     validation_summary,
 )
 from compare.studies import full_model
-from compare.studies.fe_basis import fe_basis_rows, fe_basis_study
+from compare.studies.fe_basis import FeBasisStudy, fe_basis_rows, fe_basis_study
 
-__all__ = ["ModelsSection", "models_section", "QUICK_CROSS_CASES"]
+__all__ = ["ModelsSection", "models_section", "models_layout", "cross_cases", "basis_study",
+           "QUICK_CROSS_CASES"]
 
 QUICK_CROSS_CASES = (
     # the acceptance pairs only: 1e-8 at 1 rad/s, 1e-6 at γ = 50 (docs/theory/full-model.md)
@@ -48,15 +50,29 @@ def _fmt(value: float | None) -> str:
     return "–" if value is None else f"{value:.1e}"
 
 
+def cross_cases(quick: bool = False) -> tuple:
+    """The full-model cross-check cases of the report (the acceptance pairs in quick mode)."""
+    return QUICK_CROSS_CASES if quick else full_model.CROSS_CASES
+
+
+def basis_study(quick: bool = False) -> FeBasisStudy:
+    """The bases study at the report's size."""
+    return fe_basis_study(max_modes=20 if quick else 40, speeds=3 if quick else 5)
+
+
 def models_section(quick: bool = False) -> ModelsSection:
     """Run the three studies (smaller in ``quick`` mode) and lay them out."""
-    cases = QUICK_CROSS_CASES if quick else full_model.CROSS_CASES
-    cross = full_model.cross_check_rows(cases)
-    correction = full_model.correction_rows()
-    basis = fe_basis_study(max_modes=20 if quick else 40, speeds=3 if quick else 5)
-    basis_rows = fe_basis_rows(basis, shown=(5, 10, 20) if quick else (5, 10, 20, 40))
-    selection = validate_selection(quick=True)
+    return models_layout(quick, full_model.cross_check_rows(cross_cases(quick)),
+                         full_model.correction_rows(), basis_study(quick),
+                         validate_selection(quick=True))
 
+
+def models_layout(quick: bool, cross: list[full_model.CrossRow],
+                  correction: list[full_model.CorrectionRow], basis: FeBasisStudy,
+                  selection: list[ValidationRow]) -> ModelsSection:
+    """Lay out the three studies' results (computed apart: :func:`models_section` or the
+    report's tasks)."""
+    basis_rows = fe_basis_rows(basis, shown=(5, 10, 20) if quick else (5, 10, 20, 40))
     lines = ["## How much model an answer needs", "",
              "### The full (extensible) model on both routes", "",
              "FE full (quadratic axial elements beside the Hermite bending ones, Coriolis "

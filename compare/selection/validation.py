@@ -25,8 +25,8 @@ import numpy as np
 from compare.scenes.beam_scene import PAPER_SCENE, Scene, amm_satellite
 from compare.selection.records import ROUNDOFF_FLOOR, SelectionError
 
-__all__ = ["ValidationRow", "validation_cases", "validate_selection", "validation_summary",
-           "validation_markdown", "FREQUENCY_TOLERANCES", "TIP_TOLERANCES"]
+__all__ = ["ValidationRow", "validation_cases", "validate_selection", "case_rows",
+           "validation_summary", "validation_markdown", "FREQUENCY_TOLERANCES", "TIP_TOLERANCES"]
 
 FREQUENCY_TOLERANCES = (1e-3, 1e-6, 1e-9)
 TIP_TOLERANCES = (1e-3, 1e-6)
@@ -263,18 +263,21 @@ def _maneuver_rows(case: ManeuverCase, tolerances) -> list[ValidationRow]:
     return rows
 
 
+def case_rows(case: SpectralCase | ManeuverCase) -> list[ValidationRow]:
+    """The rows of one validation case, at every tolerance of its kind."""
+    if isinstance(case, SpectralCase):
+        return _spectral_rows(case, FREQUENCY_TOLERANCES)
+    return _maneuver_rows(case, TIP_TOLERANCES)
+
+
 def validate_selection(quick: bool = False, progress=None) -> list[ValidationRow]:
     """Run the validation set; ``progress(name)`` is called before each case."""
     spectral, maneuvers = validation_cases(quick)
     rows: list[ValidationRow] = []
-    for case in spectral:
+    for case in spectral + maneuvers:
         if progress:
             progress(case.name)
-        rows += _spectral_rows(case, FREQUENCY_TOLERANCES)
-    for case in maneuvers:
-        if progress:
-            progress(case.name)
-        rows += _maneuver_rows(case, TIP_TOLERANCES)
+        rows += case_rows(case)
     return rows
 
 

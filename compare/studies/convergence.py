@@ -34,7 +34,8 @@ from fem_beam.modal import frequencies_on
 from fem_beam.operators import build_operators
 
 __all__ = ["AmmPoint", "FePoint", "ObservedRate", "WorkPoint", "ConvergenceStudy",
-           "convergence_study", "converge_payload", "converge_text", "observed_order",
+           "convergence_study", "converge_payload", "FrequencyPoints", "WorkPoints",
+           "frequency_points", "work_points", "assemble_study", "converge_text", "observed_order",
            "study_steps", "ASYMPTOTIC_CEILING", "FLOOR_MULTIPLE", "ROUND_OFF_EXCESS", "COUNT"]
 
 COUNT = 5
@@ -260,6 +261,63 @@ def _finish_work_points(pending, satellite, settings: StudySettings, tick: Tick 
     return work, reference_wall
 
 
+@dataclass(frozen=True)
+class FrequencyPoints:
+    """The AMM and FE halves of the study (everything but the integrator runs)."""
+
+    amm: tuple[AmmPoint, ...]
+    fe: tuple[FePoint, ...]
+    fe_orders: tuple[ObservedRate, ...]
+    amm_orders: tuple[ObservedRate, ...]
+
+
+@dataclass(frozen=True)
+class WorkPoints:
+    """The integrator half of the study."""
+
+    work: tuple[WorkPoint, ...]
+    reference_wall_s: float
+
+
+def frequency_points(scene: Scene = PAPER_SCENE, settings: StudySettings = FULL,
+                     tick: Tick | None = None) -> FrequencyPoints:
+    """The AMM and FE convergence points against the FE reference mesh, and their rates.
+
+    Ticks ``1 + amm_max_modes + len(fe_elements)`` times (reference, each n, each mesh).
+    """
+    beam, satellite = fe_beam(scene), amm_satellite(scene)
+    spins = sorted(set(settings.amm_omegas_rad_s) | set(settings.fe_omegas_rad_s))
+    reference = _reference(beam, spins, settings.reference_elements)
+    if tick:
+        tick("fe reference")
+    amm_points = _amm_points(satellite, settings, reference, tick)
+    fe_points = _fe_points(beam, settings, reference, tick)
+    orders = tuple(observed_order([p.elements for p in fe_points if p.omega_rad_s == w],
+                                  [p.error for p in fe_points if p.omega_rad_s == w],
+                                  "fe", w) for w in settings.fe_omegas_rad_s)
+    # the FE reference is trusted down to the smallest error the FE study reached
+    trusted = max(o.smallest for o in orders)
+    amm_orders = tuple(observed_order(
+        [p.modes for p in amm_points if p.omega_rad_s == w and p.modes >= COUNT],
+        [p.error for p in amm_points if p.omega_rad_s == w and p.modes >= COUNT],
+        "amm", w, floor=trusted) for w in settings.amm_omegas_rad_s)
+    return FrequencyPoints(tuple(amm_points), tuple(fe_points), orders, amm_orders)
+
+
+def work_points(scene: Scene = PAPER_SCENE, settings: StudySettings = FULL,
+                tick: Tick | None = None) -> WorkPoints:
+    """The integrators' work-precision runs; ticks once per tolerance."""
+    work, reference_wall = _work_points(amm_satellite(scene), settings, tick)
+    return WorkPoints(tuple(work), reference_wall)
+
+
+def assemble_study(settings: StudySettings, points: FrequencyPoints,
+                   work: WorkPoints) -> ConvergenceStudy:
+    """The study from its two halves (computed apart, e.g. in two processes)."""
+    return ConvergenceStudy(settings, points.amm, points.fe, points.fe_orders,
+                            points.amm_orders, work.work, work.reference_wall_s)
+
+
 def convergence_study(scene: Scene = PAPER_SCENE, settings: StudySettings = FULL,
                       tick: Tick | None = None) -> ConvergenceStudy:
     """Run the AMM, FE and integrator studies.
@@ -277,28 +335,13 @@ def convergence_study(scene: Scene = PAPER_SCENE, settings: StudySettings = FULL
     -------
     ConvergenceStudy
     """
-    beam, satellite = fe_beam(scene), amm_satellite(scene)
-    # the integrator runs (a third of the full report) overlap the FE and AMM points in a
-    # second process when there is a second processor; each side stays single-threaded
+    satellite = amm_satellite(scene)
+    # the integrator runs overlap the FE and AMM points in a second process when there is a
+    # second processor; each side stays single-threaded
     pending_work = start_in_background(_work_points, satellite, settings, None)
-    spins = sorted(set(settings.amm_omegas_rad_s) | set(settings.fe_omegas_rad_s))
-    reference = _reference(beam, spins, settings.reference_elements)
-    if tick:
-        tick("fe reference")
-    amm_points = _amm_points(satellite, settings, reference, tick)
-    fe_points = _fe_points(beam, settings, reference, tick)
-    orders = tuple(observed_order([p.elements for p in fe_points if p.omega_rad_s == w],
-                                  [p.error for p in fe_points if p.omega_rad_s == w],
-                                  "fe", w) for w in settings.fe_omegas_rad_s)
-    # the FE reference is trusted down to the smallest error the FE study reached
-    trusted = max(o.smallest for o in orders)
-    amm_orders = tuple(observed_order(
-        [p.modes for p in amm_points if p.omega_rad_s == w and p.modes >= COUNT],
-        [p.error for p in amm_points if p.omega_rad_s == w and p.modes >= COUNT],
-        "amm", w, floor=trusted) for w in settings.amm_omegas_rad_s)
+    points = frequency_points(scene, settings, tick)
     work, reference_wall = _finish_work_points(pending_work, satellite, settings, tick)
-    return ConvergenceStudy(settings, tuple(amm_points), tuple(fe_points), orders, amm_orders,
-                            tuple(work), reference_wall)
+    return assemble_study(settings, points, WorkPoints(tuple(work), reference_wall))
 
 
 def study_steps(settings: StudySettings) -> int:

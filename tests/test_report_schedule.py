@@ -1,0 +1,124 @@
+"""The report's two-process task runner: same values as serial calls, failures come back,
+dependent tasks get their inputs, BLAS stays at one thread inside and is restored after."""
+
+from __future__ import annotations
+
+import math
+import multiprocessing
+import os
+import time
+
+import pytest
+from threadpoolctl import threadpool_info
+
+import compare.report.schedule as schedule
+from compare.report.schedule import Task, run_tasks
+
+TWO = len(os.sched_getaffinity(0)) >= 2
+
+
+def _blas_threads() -> list[int]:
+    return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
+
+
+def _work(n: int):
+    def run(tick):
+        time.sleep(0.05)  # long enough for the second process to take its share
+        tick(f"task {n}")
+        return {"n": n, "factorial": math.factorial(n), "pid": os.getpid(),
+                "blas": _blas_threads()}
+
+    return run
+
+
+def _tasks(count: int = 8) -> list[Task]:
+    tasks = [Task(f"t{n}", _work(n), cost_s=float(n), ticks=1) for n in range(count)]
+    tasks.append(Task("sum", lambda tick, a, b: a["factorial"] + b["factorial"], 0.0,
+                      after=("t3", "t5")))
+    return tasks
+
+
+def test_values_are_those_of_serial_calls_and_both_processes_work():
+    ticks = []
+    results, runs = run_tasks(_tasks(), ticks.append)
+    assert set(results) == {f"t{n}" for n in range(8)} | {"sum"}
+    for n in range(8):
+        assert results[f"t{n}"]["factorial"] == math.factorial(n)
+        assert runs[f"t{n}"].wall_s >= 0.05 and runs[f"t{n}"].cpu_s >= 0
+        # inside a task BLAS runs on one thread, in either process
+        assert set(results[f"t{n}"]["blas"]) <= {1}
+    assert results["sum"] == math.factorial(3) + math.factorial(5)
+    assert runs["sum"].process == 0  # a dependent task runs in the caller
+    assert sorted(ticks) == sorted(f"task {n}" for n in range(8))  # relayed, none lost
+    processes = {r.process for r in runs.values()}
+    pids = {results[f"t{n}"]["pid"] for n in range(8)}
+    if TWO:
+        assert processes == {0, 1} and len(pids) == 2
+    else:
+        assert processes == {0} and pids == {os.getpid()}
+    assert multiprocessing.active_children() == []  # the worker is gone
+
+
+def test_blas_threads_are_restored_after_the_run():
+    before = _blas_threads()
+    run_tasks(_tasks(6))
+    assert _blas_threads() == before
+
+
+def test_one_processor_runs_everything_here(monkeypatch):
+    monkeypatch.setattr(schedule, "available_processors", lambda: 1)
+    results, runs = run_tasks(_tasks(6))
+    assert {r.process for r in runs.values()} == {0}
+    assert {results[f"t{n}"]["pid"] for n in range(6)} == {os.getpid()}
+    assert results["sum"] == math.factorial(3) + math.factorial(5)
+
+
+@pytest.mark.skipif(not TWO, reason="one processor: nothing runs in a second process")
+def test_a_failure_in_the_second_process_is_raised_here_with_its_task():
+    parent = os.getpid()
+
+    def fails_in_child(tick):
+        time.sleep(0.05)
+        if os.getpid() != parent:
+            raise ValueError("disk full")
+        return 0
+
+    tasks = [Task(f"f{n}", fails_in_child, 1.0) for n in range(6)]
+    with pytest.raises(ValueError, match="disk full") as info:
+        run_tasks(tasks)
+    assert any("in the second process" in note for note in info.value.__notes__)
+    assert multiprocessing.active_children() == []
+
+
+def test_a_failure_here_ends_the_second_process():
+    parent = os.getpid()
+
+    def fails_here(tick):
+        if os.getpid() == parent:
+            raise RuntimeError("broken here")
+        time.sleep(0.5)
+        return 0
+
+    with pytest.raises(RuntimeError, match="broken here"):
+        run_tasks([Task(f"g{n}", fails_here, 1.0) for n in range(4)])
+    assert multiprocessing.active_children() == []
+
+
+def test_an_unpicklable_result_fails_clearly():
+    def unpicklable(tick):
+        time.sleep(0.1)
+        return lambda: None  # a lambda does not pickle
+
+    if not TWO:
+        pytest.skip("one processor: nothing is pickled")
+    with pytest.raises(Exception, match="pickle|lambda"):
+        run_tasks([Task(f"u{n}", unpicklable, 1.0) for n in range(6)])
+    assert multiprocessing.active_children() == []
+
+
+def test_bad_task_lists_are_refused():
+    noop = lambda tick: None  # noqa: E731
+    with pytest.raises(ValueError, match="unique"):
+        run_tasks([Task("a", noop, 1.0), Task("a", noop, 1.0)])
+    with pytest.raises(ValueError, match="unknown"):
+        run_tasks([Task("a", noop, 1.0, after=("b",))])
