@@ -102,10 +102,13 @@ def settings_for(quick: bool) -> StudySettings:
     return QUICK if quick else FULL
 
 
-REPEAT_BUDGET_S = 0.1
+REPEAT_BUDGET_S = 0.02
 """Runs longer than this are timed once: repeating is there to filter the scheduler noise
-of millisecond calls, and a 0.1 s call is timed to a few per cent in one go. In the full
-report this halves the FE study (its NE = 1000 … 4000 solves are 0.1–0.3 s each)."""
+of millisecond calls; a call of 20 ms or more is timed to a few per cent in one go on a
+quiet machine (on a loaded one no repeat count helps much). In the full report this takes
+the FE study from ~1.7 s to ~1.0 s of CPU: its NE = 1346 … 4000 points (20–60 ms a call)
+are timed once; the speed-vs-error table's entries (under 20 ms) stay best of 3. It was
+0.1 s before, which timed those points three times."""
 
 
 def best_time(run: Callable[[], T], repeat: int,
