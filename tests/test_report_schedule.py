@@ -86,7 +86,8 @@ def test_a_failure_in_the_second_process_is_raised_here_with_its_task():
     tasks = [Task(f"f{n}", fails_in_child, 1.0) for n in range(6)]
     with pytest.raises(ValueError, match="disk full") as info:
         run_tasks(tasks)
-    assert any("in the second process" in note for note in info.value.__notes__)
+    if hasattr(info.value, "add_note"):  # Python >= 3.11 names the task
+        assert any("in the second process" in note for note in info.value.__notes__)
     assert multiprocessing.active_children() == []
 
 

@@ -92,7 +92,7 @@ def _portable(exc: BaseException) -> BaseException:
     try:
         pickle.loads(pickle.dumps(exc))
         return exc
-    except Exception:  # noqa: BLE001 - any pickling failure: send the text instead
+    except Exception:  # any pickling failure: send the text instead
         return RuntimeError(f"{type(exc).__name__}: {exc}")
 
 
@@ -105,7 +105,7 @@ def _second_process(queue: Sequence[Task], counter, connection) -> None:
                 try:
                     value, ran = _timed(task, 1, lambda label: connection.send(("tick", label)))
                     connection.send(("done", task.name, value, ran))
-                except BaseException as exc:  # noqa: BLE001 - every failure goes to the caller
+                except BaseException as exc:  # every failure goes to the caller
                     connection.send(("error", task.name, _portable(exc)))
                     return
     finally:
@@ -216,7 +216,8 @@ def _run_on_two(queue: list[Task], waiting: list[Task], results: dict, runs: dic
             ended = True
         else:
             _, name, exc = message
-            exc.add_note(f"(report task {name!r}, in the second process)")
+            if hasattr(exc, "add_note"):  # Python >= 3.11
+                exc.add_note(f"(report task {name!r}, in the second process)")
             raise exc
 
     def drain() -> None:
