@@ -7,6 +7,10 @@ only to queue the longest first. Studies that several sections show are computed
 convergence study's frequency and integrator halves run as two tasks and meet in a third,
 and the selection study's spectral and maneuver cases run apart and meet in the models
 section.
+
+A new section is one more :class:`~compare.report.schedule.Task` in :func:`report_tasks`
+(returning a :class:`Section`), its name in :data:`SECTION_ORDER` and its lines' place in
+``compare.report.writer``; the two processes balance it with the rest by themselves.
 """
 
 from __future__ import annotations
@@ -57,7 +61,8 @@ __all__ = ["Section", "report_tasks", "crosscheck_payload", "responses_payload",
 Tick = Callable[[str], None]
 
 SECTION_ORDER = ("paper", "campbell", "convergence", "plant", "models")
-"""The sections' order in ``REPORT.md`` (the paper section's lines are split around it)."""
+"""The section tasks whose payloads and lines make ``REPORT.md`` (the blocks' order in the
+text is the writer's)."""
 
 
 @dataclass(frozen=True)

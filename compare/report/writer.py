@@ -31,7 +31,12 @@ from compare.output.provenance import provenance
 from compare.report import markdown as md
 from compare.report.folder import new_build_folder, prepare_target, swap_in, write_manifest
 from compare.report.schedule import run_tasks
-from compare.report.sections import crosscheck_payload, report_tasks, responses_payload
+from compare.report.sections import (
+    SECTION_ORDER,
+    crosscheck_payload,
+    report_tasks,
+    responses_payload,
+)
 from compare.studies.settings import settings_for
 
 __all__ = ["ReportSummary", "write_report", "DETERMINISTIC_FILES", "crosscheck_payload",
@@ -122,7 +127,7 @@ def write_report(out_dir: str | os.PathLike, quick: bool = False,
         bar = ProgressBar(sum(t.ticks for t in tasks) + 2, enabled=progress)
         results, runs = run_tasks(tasks, bar)
         payloads, lines = {}, {}
-        for name in ("paper", "campbell", "convergence", "plant", "models"):
+        for name in SECTION_ORDER:
             payloads.update(results[name].payloads)
             lines.update(results[name].lines)
         for name, payload in payloads.items():
