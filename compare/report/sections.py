@@ -249,7 +249,7 @@ def report_tasks(folder: Path, settings: StudySettings, quick: bool) -> list[Tas
         Task("campbell", lambda tick: _campbell(folder, settings, tick), 0.6,
              campbell_ticks + 1),
         Task("convergence.points",
-             lambda tick: frequency_points(settings=settings, tick=tick), 3.0,
+             lambda tick: frequency_points(settings=settings, tick=tick), 2.3,
              study_steps(settings) - work_ticks),
         Task("convergence.work", lambda tick: work_points(settings=settings, tick=tick), 1.6,
              work_ticks),
@@ -265,7 +265,7 @@ def report_tasks(folder: Path, settings: StudySettings, quick: bool) -> list[Tas
         Task("selection.spectral", _ticked("selection: spectra", lambda: [
             row for case in spectral for row in case_rows(case)]), 0.6, 1),
         Task("selection.maneuvers", _ticked("selection: maneuvers", lambda: [
-            row for case in maneuvers for row in case_rows(case)]), 4.6, 1),
+            row for case in maneuvers for row in case_rows(case)]), 2.4, 1),
         Task("models", lambda tick, *parts: _models(quick, tick, *parts), 0.05, 1,
              after=("models.cross", "models.correction", "models.basis",
                     "selection.spectral", "selection.maneuvers")),
