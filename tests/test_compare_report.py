@@ -28,11 +28,34 @@ from compare.studies.settings import QUICK
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
+class _CountingBar:
+    """A progress bar that counts its steps (the report's two processes both tick it)."""
+
+    made: list = []
+
+    def __init__(self, total, enabled=None):
+        self.total, self.done = total, 0
+        _CountingBar.made.append(self)
+
+    def __call__(self, label=""):
+        self.done += 1
+
+    def close(self):
+        pass
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     parent = tmp_path_factory.mktemp("out")
-    summary = write_report(parent / "report", quick=True, progress=False)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(compare.report.writer, "ProgressBar", _CountingBar)
+        summary = write_report(parent / "report", quick=True, progress=False)
     return parent, summary
+
+
+def test_the_progress_bar_counts_every_step_of_both_processes(report):
+    bar = _CountingBar.made[-1]
+    assert bar.done == bar.total > 40
 
 
 def load(summary, name):
