@@ -21,9 +21,18 @@ def _blas_threads() -> list[int]:
     return [lib["num_threads"] for lib in threadpool_info() if lib["user_api"] == "blas"]
 
 
-def _work(n: int):
+def _meet(barrier) -> None:
+    """Both processes wait here once: each of them has then taken a task (no test depends on
+    how fast the second process starts on a loaded machine)."""
+    if barrier is not None:
+        barrier.wait(timeout=30)
+
+
+def _work(n: int, barrier=None):
     def run(tick):
-        time.sleep(0.05)  # long enough for the second process to take its share
+        if n >= 6:  # the two longest, taken first: one by each process
+            _meet(barrier)
+        time.sleep(0.02)
         tick(f"task {n}")
         return {"n": n, "factorial": math.factorial(n), "pid": os.getpid(),
                 "blas": _blas_threads()}
@@ -31,8 +40,8 @@ def _work(n: int):
     return run
 
 
-def _tasks(count: int = 8) -> list[Task]:
-    tasks = [Task(f"t{n}", _work(n), cost_s=float(n), ticks=1) for n in range(count)]
+def _tasks(count: int = 8, barrier=None) -> list[Task]:
+    tasks = [Task(f"t{n}", _work(n, barrier), cost_s=float(n), ticks=1) for n in range(count)]
     tasks.append(Task("sum", lambda tick, a, b: a["factorial"] + b["factorial"], 0.0,
                       after=("t3", "t5")))
     return tasks
@@ -40,11 +49,12 @@ def _tasks(count: int = 8) -> list[Task]:
 
 def test_values_are_those_of_serial_calls_and_both_processes_work():
     ticks = []
-    results, runs = run_tasks(_tasks(), ticks.append)
+    barrier = multiprocessing.get_context("fork").Barrier(2) if TWO else None
+    results, runs = run_tasks(_tasks(barrier=barrier), ticks.append)
     assert set(results) == {f"t{n}" for n in range(8)} | {"sum"}
     for n in range(8):
         assert results[f"t{n}"]["factorial"] == math.factorial(n)
-        assert runs[f"t{n}"].wall_s >= 0.05 and runs[f"t{n}"].cpu_s >= 0
+        assert runs[f"t{n}"].wall_s >= 0.02 and runs[f"t{n}"].cpu_s >= 0
         # inside a task BLAS runs on one thread, in either process
         assert set(results[f"t{n}"]["blas"]) <= {1}
     assert results["sum"] == math.factorial(3) + math.factorial(5)
@@ -76,14 +86,15 @@ def test_one_processor_runs_everything_here(monkeypatch):
 @pytest.mark.skipif(not TWO, reason="one processor: nothing runs in a second process")
 def test_a_failure_in_the_second_process_is_raised_here_with_its_task():
     parent = os.getpid()
+    barrier = multiprocessing.get_context("fork").Barrier(2)
 
     def fails_in_child(tick):
-        time.sleep(0.05)
+        _meet(barrier)
         if os.getpid() != parent:
             raise ValueError("disk full")
         return 0
 
-    tasks = [Task(f"f{n}", fails_in_child, 1.0) for n in range(6)]
+    tasks = [Task(f"f{n}", fails_in_child, 1.0) for n in range(2)]
     with pytest.raises(ValueError, match="disk full") as info:
         run_tasks(tasks)
     if hasattr(info.value, "add_note"):  # Python >= 3.11 names the task
@@ -106,14 +117,16 @@ def test_a_failure_here_ends_the_second_process():
 
 
 def test_an_unpicklable_result_fails_clearly():
-    def unpicklable(tick):
-        time.sleep(0.1)
-        return lambda: None  # a lambda does not pickle
-
     if not TWO:
         pytest.skip("one processor: nothing is pickled")
+    barrier = multiprocessing.get_context("fork").Barrier(2)
+
+    def unpicklable(tick):
+        _meet(barrier)
+        return lambda: None  # a lambda does not pickle
+
     with pytest.raises(Exception, match="pickle|lambda"):
-        run_tasks([Task(f"u{n}", unpicklable, 1.0) for n in range(6)])
+        run_tasks([Task(f"u{n}", unpicklable, 1.0) for n in range(2)])
     assert multiprocessing.active_children() == []
 
 
