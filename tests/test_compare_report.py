@@ -28,11 +28,34 @@ from compare.studies.settings import QUICK
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
 
+class _CountingBar:
+    """A progress bar that counts its steps (the report's two processes both tick it)."""
+
+    made: list = []
+
+    def __init__(self, total, enabled=None):
+        self.total, self.done = total, 0
+        _CountingBar.made.append(self)
+
+    def __call__(self, label=""):
+        self.done += 1
+
+    def close(self):
+        pass
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     parent = tmp_path_factory.mktemp("out")
-    summary = write_report(parent / "report", quick=True, progress=False)
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(compare.report.writer, "ProgressBar", _CountingBar)
+        summary = write_report(parent / "report", quick=True, progress=False)
     return parent, summary
+
+
+def test_the_progress_bar_counts_every_step_of_both_processes(report):
+    bar = _CountingBar.made[-1]
+    assert bar.done == bar.total > 40
 
 
 def load(summary, name):
@@ -229,3 +252,25 @@ def test_model_studies_meet_their_targets_in_the_report(report):
     assert all(abs(e - 2) < 0.01 for e in exponents)
     selection = load(summary, "selection.json")["selection_summary"]
     assert selection["within_tolerance"] == selection["answered"] > 0
+
+
+@pytest.mark.slow
+def test_model_studies_split_into_tasks_equal_the_section_computed_whole(report):
+    # the report runs the full-model, bases and selection studies as separate tasks (in two
+    # processes) and lays them out together: the numbers must be those of one serial call
+    # with the same BLAS threads (one: other thread counts sum in another order and move the
+    # last digits)
+    from compare.report.models_section import models_section
+    from compare.report.schedule import single_blas_thread
+
+    _, summary = report
+    with single_blas_thread():
+        whole = models_section(quick=True)
+    assert load(summary, "models.json") == {**as_json(whole.payload),
+                                            "provenance": load(summary, "models.json")
+                                            ["provenance"]}
+    untimed = ("time_s", "largest_time_s", "paper_n5_time_s")
+    written = load(summary, "selection.json")["selection_rows"]
+    expected = as_json(whole.timed_payload)["selection_rows"]
+    assert [{k: v for k, v in r.items() if k not in untimed} for r in written] == \
+        [{k: v for k, v in r.items() if k not in untimed} for r in expected]
