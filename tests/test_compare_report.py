@@ -67,22 +67,40 @@ def as_json(payload):
     return json.loads(to_json(payload))
 
 
+def test_the_integrators_section_measures_what_it_says(report):
+    # every family's error falls as its tolerance tightens, and the exponential method's step
+    # count does not grow with the number of modes (n = 40 against n = 5, same rtol)
+    _, summary = report
+    runs = load(summary, "integrators.json")["runs"]
+    families = {r["family"] for r in runs}
+    assert {"DOP853, simplified n = 5", "exponential, simplified n = 40",
+            "exponential, full n = 5"} <= families
+    for family in families:
+        errors = [r["tip_error_m"] for r in sorted((r for r in runs if r["family"] == family),
+                                                   key=lambda r: -r["rtol"])]
+        assert all(b < a for a, b in zip(errors, errors[1:], strict=False)), family
+    steps = {(r["family"], r["rtol"]): r["steps"] for r in runs}
+    assert steps["exponential, simplified n = 40", 1e-8] < \
+        1.5 * steps["exponential, simplified n = 5", 1e-8]
+
+
 def test_every_file_is_there_and_nothing_else_is_left(report):
     parent, summary = report
     assert [p.name for p in parent.iterdir()] == ["report"]  # no temporary folder left
     for name in DETERMINISTIC_FILES + ("REPORT.md", "run.json", "converge_timings.json",
-                                       "speed_vs_error.csv"):
+                                       "speed_vs_error.csv", "integrators.json"):
         assert name in summary.files
     text = (summary.out_dir / "REPORT.md").read_text()
     for section in ("## Table II reconciliation", "## Claims", "## Campbell diagram",
-                    "## Convergence", "## Speed against error", "## Time responses",
+                    "## Convergence", "## Speed against error",
+                    "## Maneuver integrators: stiff models", "## Time responses",
                     "## The plant for controller design", "## How much model an answer needs",
                     "### The full (extensible) model on both routes", "### Assumed-mode bases",
                     "### Model selection", "## What was run"):
         assert section in text
     links = re.findall(r"\]\(([^)]+)\)", text)
     figures = [link for link in links if link.endswith(".png")]
-    assert len(figures) == 9
+    assert len(figures) == 10
     for link in links:
         path = summary.out_dir / link
         assert path.is_file(), link

@@ -38,7 +38,7 @@ def _describe(run: StiffRun | None) -> str:
 
 def stiff_markdown(runs: list[StiffRun] | None = None) -> str:
     """The work-precision table of every family and the target ratios, as Markdown."""
-    runs = fly_families(FAMILIES) if runs is None else runs
+    runs = fly_families(FAMILIES).runs if runs is None else runs
     lines = ["## Stiff maneuvers: exponential integrator against DOP853", "",
              "τ0 = 300 N·m FOAM slew, 0–40 s. Tip error: max |v(L)| difference at 401 samples "
              "against DOP853 at rtol 1e-11 on the same model. Wall: best of 3 (1 for DOP853 "

@@ -21,6 +21,7 @@ from pathlib import Path
 
 # every module a task needs is imported here, before the second process is forked, so that
 # no module is imported twice (once in each process)
+import amm.exponential  # noqa: F401 - the integrators section's stiff runs, in either process
 import compare.output.campbell_plot  # noqa: F401 - used by plant_section in either process
 import compare.plant.amm_route  # noqa: F401 - used by plant_section in either process
 import compare.plant.fe_route  # noqa: F401 - used by plant_section in either process
@@ -34,6 +35,11 @@ from compare.paper.responses import RESPONSE_COLUMNS, response_rows, run_respons
 from compare.paper.table2 import reconcile_table2, table2_payload
 from compare.report import figures as figs
 from compare.report import markdown as md
+from compare.report.integrators_section import (
+    integrators_figure,
+    integrators_lines,
+    integrators_payload,
+)
 from compare.report.models_section import basis_study, cross_cases, models_layout
 from compare.report.plant_section import plant_section
 from compare.report.schedule import Task
@@ -53,6 +59,7 @@ from compare.studies.crosscheck import (
     campbell_comparison,
     projection_check,
 )
+from compare.studies.integrators import REPORT_FAMILIES, fly_families
 from compare.studies.settings import StudySettings
 
 __all__ = ["Section", "report_tasks", "crosscheck_payload", "responses_payload",
@@ -60,7 +67,7 @@ __all__ = ["Section", "report_tasks", "crosscheck_payload", "responses_payload",
 
 Tick = Callable[[str], None]
 
-SECTION_ORDER = ("paper", "campbell", "convergence", "plant", "models")
+SECTION_ORDER = ("paper", "campbell", "convergence", "integrators", "plant", "models")
 """The section tasks whose payloads and lines make ``REPORT.md`` (the blocks' order in the
 text is the writer's)."""
 
@@ -212,6 +219,14 @@ def _convergence(folder: Path, settings: StudySettings, tick: Tick, points, work
     return Section({"converge": converge}, {"convergence": lines})
 
 
+def _integrators(folder: Path, tick: Tick) -> Section:
+    study = fly_families(REPORT_FAMILIES, repeat=1)
+    tick("integrators: runs")
+    _render(folder, {"integrators.png": integrators_figure(study)}, tick)
+    return Section({"integrators": integrators_payload(study)},
+                   {"integrators": integrators_lines(study, "integrators.png")})
+
+
 def _plant(folder: Path, quick: bool, tick: Tick) -> Section:
     plant = plant_section(quick)
     tick("plant")
@@ -257,6 +272,7 @@ def report_tasks(folder: Path, settings: StudySettings, quick: bool) -> list[Tas
                                                                      points, work),
              0.6, 3, after=("convergence.points", "convergence.work")),
         Task("plant", lambda tick: _plant(folder, quick, tick), 0.8, 3),
+        Task("integrators", lambda tick: _integrators(folder, tick), 1.6, 2),
         Task("models.cross", _ticked("full model cross-check", lambda: full_model
                                      .cross_check_rows(cross_cases(quick))), 1.8, 1),
         Task("models.correction", _ticked("full model correction",

@@ -152,10 +152,11 @@ def write_report(out_dir: str | os.PathLike, quick: bool = False,
                 + "Data: `table2.json`, `claims.json`, `converge.json` (times in "
                 "`converge_timings.json`, `speed_vs_error.csv`), `crosscheck.json`, "
                 "`campbell.csv`, `responses.json`, `responses/*.csv`, `plant.json`, "
-                "`models.json`, `selection.json` (with times), `run.json`.", ""]
+                "`models.json`, `selection.json` (with times), `integrators.json` (with times), "
+                "`run.json`.", ""]
         text += md.key_findings(payloads["table2"], payloads["claims"])
-        for block in ("table2", "claims", "campbell", "convergence", "responses", "plant",
-                      "models"):
+        for block in ("table2", "claims", "campbell", "convergence", "integrators", "responses",
+                      "plant", "models"):
             text += lines[block]
         text += md.run_section(run)
         (tmp / "REPORT.md").write_text("\n".join(text))

@@ -20,8 +20,8 @@ import amm
 from amm.maneuvers import TorqueSlew
 from amm.simulation import simulate
 
-__all__ = ["Family", "StiffRun", "fly_families", "cheapest", "target_ratios",
-           "ERROR_LEVELS_M", "CASE"]
+__all__ = ["Family", "StiffRun", "IntegratorStudy", "fly_families", "REPORT_FAMILIES",
+           "cheapest", "target_ratios", "ERROR_LEVELS_M", "CASE"]
 
 CASE = TorqueSlew(300.0, 15.0)
 ERROR_LEVELS_M = (1e-6, 1e-7, 1e-8)
@@ -57,8 +57,21 @@ def _fly(modes: int, full: bool, t_end_s: float, samples: int, **options):
                     samples=samples, **options)
 
 
+@dataclass(frozen=True)
+class IntegratorStudy:
+    """Every family's runs, and the DOP853 references (rtol 1e-11) they are measured against.
+
+    A reference's ``tip_error_m`` is NaN (it is the yardstick); its steps and wall time say
+    what DOP853 costs on that model — on the stiff ones, at any tolerance, since its step is
+    bound by stability there.
+    """
+
+    runs: tuple[StiffRun, ...]
+    references: tuple[StiffRun, ...]
+
+
 def fly_families(families, repeat: int = 3, t_end_s: float = 40.0,
-                 samples: int = 401) -> list[StiffRun]:
+                 samples: int = 401) -> IntegratorStudy:
     """Every family at every tolerance (atol = 1e-2 rtol), best wall of ``repeat``.
 
     Parameters
@@ -80,6 +93,8 @@ def fly_families(families, repeat: int = 3, t_end_s: float = 40.0,
             references[key] = _fly(family.modes, family.full, t_end_s, samples, rtol=1e-11,
                                    atol=1e-13, method="compiled")
         reference = references[key]
+        if family.rtols == ():
+            continue
         # DOP853 on a stiff model is bound by stability: one repeat says what it costs
         times = 1 if family.method == "compiled" and (family.full or family.modes > 10) \
             else repeat
@@ -92,7 +107,21 @@ def fly_families(families, repeat: int = 3, t_end_s: float = 40.0,
                     best = run
             error = float(np.max(np.abs(best.tip_deflection_m - reference.tip_deflection_m)))
             runs.append(StiffRun(family.label, rtol, error, best.steps, best.wall_s))
-    return runs
+    labels = {(f.modes, f.full): f for f in families}
+    yardsticks = tuple(
+        StiffRun(f"DOP853 reference, {'full' if full else 'simplified'} n = {modes}", 1e-11,
+                 math.nan, run.steps, run.wall_s)
+        for (modes, full), run in references.items() if (modes, full) in labels)
+    return IntegratorStudy(tuple(runs), yardsticks)
+
+
+REPORT_FAMILIES = (
+    Family("DOP853, simplified n = 5", 5, False, "compiled", (1e-6, 1e-8, 1e-10)),
+    Family("exponential, simplified n = 5", 5, False, "exponential", (1e-7, 1e-8, 1e-9, 1e-10)),
+    Family("exponential, simplified n = 40", 40, False, "exponential", (1e-7, 1e-8, 1e-9)),
+    Family("exponential, full n = 5", 5, True, "exponential", (1e-7, 1e-8)),
+)
+"""The report's share of the study: what it costs is the DOP853 references (n = 40: ~1 s)."""
 
 
 def cheapest(runs: list[StiffRun], labels, level_m: float) -> StiffRun | None:
