@@ -184,9 +184,9 @@ def _start_lines() -> list[str]:
     start = start_timing()
     kinds = ", ".join(f"{name}: {count}" for name, count in start.specializations.items())
     return ["", "## Start: every compiled maneuver path in a fresh process", "",
-            "One short run of each path (simplified modal and assumed-mode, full with the "
-            "axial field integrated and quasi-static, residual; torque slew and spin-up) in "
-            "a new process; CPU seconds (user + system). Cold: empty `NUMBA_CACHE_DIR` "
+            "One short run of each path (DOP853: simplified modal and assumed-mode, full with "
+            "the axial field integrated and quasi-static, residual; the exponential method: "
+            "simplified and full; torque slew and spin-up) in a new process; CPU seconds (user + system). Cold: empty `NUMBA_CACHE_DIR` "
             "(best of 2); warm: the same cache again.", "",
             "| process | CPU (s) | × `python -c \"import numpy\"` |", "|---|---:|---:|",
             f"| cold (compiles every kernel) | {start.cold_cpu_s:.2f} | "
