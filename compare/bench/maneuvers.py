@@ -186,7 +186,8 @@ def _start_lines() -> list[str]:
     return ["", "## Start: every compiled maneuver path in a fresh process", "",
             "One short run of each path (DOP853: simplified modal and assumed-mode, full with "
             "the axial field integrated and quasi-static, residual; the exponential method: "
-            "simplified and full; torque slew and spin-up) in a new process; CPU seconds (user + system). Cold: empty `NUMBA_CACHE_DIR` "
+            "simplified and full; torque slew and spin-up) in a new process; CPU seconds "
+            "(user + system). Cold: empty `NUMBA_CACHE_DIR` "
             "(best of 2); warm: the same cache again.", "",
             "| process | CPU (s) | × `python -c \"import numpy\"` |", "|---|---:|---:|",
             f"| cold (compiles every kernel) | {start.cold_cpu_s:.2f} | "
