@@ -179,6 +179,13 @@ def converged_modes(beam: Beam, model: str, omega_rad_s: float, count: int,
         if elements >= MAX_ELEMENTS or needed > 2 * MAX_ELEMENTS:
             raise beyond()
         elements = min(_even(needed), MAX_ELEMENTS)
+    if error > tolerance:
+        # eight refinements without reaching the tolerance: the h⁴ rule does not describe
+        # this case, so no mesh is claimed to meet it
+        raise MeshLimitError(f"the mesh error at omega = {omega_rad_s:g} rad/s ({model}, "
+                             f"{count} modes) is still {error:.2g} after 8 refinements "
+                             f"(up to {ops.elements} elements), above the tolerance "
+                             f"{tolerance:g}")
     return ops, values, vectors, MeshChoice(ops.elements, error)
 
 

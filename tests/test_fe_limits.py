@@ -37,3 +37,13 @@ def test_a_request_needing_more_is_a_numerical_failure_not_a_hang():
         choose_elements(PAPER_BEAM, "natural", 0.0, 10**9)  # used to loop over 1e9 roots
     assert not isinstance(MeshLimitError("x"), ValueError)  # exit 1, not a usage error
     assert time.perf_counter() - start < 5
+
+
+def test_a_mesh_that_does_not_converge_is_refused(monkeypatch):
+    # an error estimate that falls too slowly for eight h⁴ refinements: the choice raises
+    # instead of returning a mesh above the tolerance (the estimate stays 1.5 × tolerance)
+    from fem_beam import meshing
+
+    monkeypatch.setattr(meshing, "estimated_error", lambda *args: 1.5e-6)
+    with pytest.raises(MeshLimitError, match="after 8 refinements"):
+        meshing.converged_modes(PAPER_BEAM, "foam", 1.0, 5, tolerance=1e-6)
