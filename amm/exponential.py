@@ -228,6 +228,21 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
 
+@nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
+         no_cpython_wrapper=True)
+def _to_physical(modal, row, psi, positions, velocities, out, out_row):
+    """out[out_row] = the physical state of modal[row] (x = Ψξ, ẋ = Ψξ̇)."""
+    m = psi.shape[0]
+    for i in range(m):
+        x = 0.0
+        v = 0.0
+        for j in range(m):
+            x += psi[i, j] * modal[row, j]
+            v += psi[i, j] * modal[row, m + j]
+        out[out_row, positions[i]] = x
+        out[out_row, velocities[i]] = v
+
+
 @nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
                  _MAT, _VEC, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
@@ -235,15 +250,8 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
     N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
     m = mu.size
-    for i in range(m):
-        x = 0.0
-        v = 0.0
-        for j in range(m):
-            x += psi[i, j] * modal[row, j]
-            v += psi[i, j] * modal[row, m + j]
-        physical[positions[i]] = x
-        physical[velocities[i]] = v
     state = physical.reshape((1, physical.size))
+    _to_physical(modal, row, psi, positions, velocities, state, 0)
     out = derivative.reshape((1, derivative.size))
     rhs(t, state, 0, out, 0, ints, reals, ops, vecs, work)
     for i in range(m):
@@ -269,21 +277,6 @@ def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_mod
         return
     _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
                   positions, velocities, work, physical, derivative, accel)
-
-
-@nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
-         no_cpython_wrapper=True)
-def _to_physical(modal, row, psi, positions, velocities, out, out_row):
-    """out[out_row] = the physical state of modal[row] (x = Ψξ, ẋ = Ψξ̇)."""
-    m = psi.shape[0]
-    for i in range(m):
-        x = 0.0
-        v = 0.0
-        for j in range(m):
-            x += psi[i, j] * modal[row, j]
-            v += psi[i, j] * modal[row, m + j]
-        out[out_row, positions[i]] = x
-        out[out_row, velocities[i]] = v
 
 
 # stages 2–5, the result, and the check at ¾ of the step
