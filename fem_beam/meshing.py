@@ -32,8 +32,9 @@ __all__ = ["MeshChoice", "MeshLimitError", "choose_elements", "converged_modes",
 
 
 class MeshLimitError(RuntimeError):
-    """The mesh a request needs is beyond :data:`fem_beam.operators.MAX_ELEMENTS`: a valid
-    request this route cannot answer to its accuracy, not a bad argument."""
+    """The mesh a request needs is beyond :data:`fem_beam.operators.MAX_ELEMENTS`, or its
+    refinement does not reach the tolerance: a valid request this route cannot answer to its
+    accuracy, not a bad argument."""
 
 HERMITE_ERROR_CONSTANT = 1.0 / 720.0
 """Relative eigenvalue error of the clamped-free Hermite beam divided by (β h)⁴."""
