@@ -180,3 +180,16 @@ def test_progress_bar_only_when_asked(tmp_path, capsys):
     assert capsys.readouterr().err == ""  # stderr is not a terminal under pytest
     run_sweep(spec, tmp_path / "drawn", progress=True)
     assert "2/2" in capsys.readouterr().err
+
+
+def test_a_sweep_with_failed_cases_writes_its_table_and_exits_1(tmp_path, capsys):
+    # the failure is recorded (table, summary) and the exit code says so; a script must not
+    # read the sweep as a success
+    out = tmp_path / "s"
+    code = main(["sweep", "--kind", "frequencies", "--param", "length=-1,8", "--out", str(out)])
+    assert code == 1
+    err = capsys.readouterr().err
+    assert "1 of 2 cases failed" in err and "Traceback" not in err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["statuses"] == {"error": 1, "ok": 1}
+    assert (out / "results.csv").is_file()

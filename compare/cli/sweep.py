@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from compare.cli.common import UsageError
+from compare.cli.common import RunFailure, UsageError
 
 __all__ = ["register"]
 
@@ -46,10 +46,18 @@ def _sweep(args: argparse.Namespace) -> str:
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary["statuses"].items()))
     rate = summary["cases_per_s"]
     speed = f", {rate:.1f} cases/s" if rate else ""
-    return (f"{summary['cases']} cases ({statuses}); ran {summary['ran_now']}, skipped "
-            f"{summary['skipped_finished']} finished, {summary['backend']} backend, "
-            f"{summary['wall_s']:.2f} s{speed}\nwrote {args.out}/results.csv and "
-            f"{args.out}/summary.json")
+    report = (f"{summary['cases']} cases ({statuses}); ran {summary['ran_now']}, skipped "
+              f"{summary['skipped_finished']} finished, {summary['backend']} backend, "
+              f"{summary['wall_s']:.2f} s{speed}; wrote {args.out}/results.csv and "
+              f"{args.out}/summary.json")
+    failed = summary["statuses"].get("error", 0) + summary["statuses"].get("failed", 0)
+    if failed:
+        # the table and the summary are written (each failure with its message), but a
+        # script running the sweep must not read a failure as success
+        raise RunFailure(f"flexsat: error: {failed} of {summary['cases']} cases failed, "
+                         f"their errors are in {args.out}/summary.json (--retry-failed reruns "
+                         f"them); {report}")
+    return report.replace("; wrote ", "\nwrote ")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
