@@ -83,16 +83,31 @@ class Trajectory:
         """Exponential growth rate of |v(L)| (1/s) over the end of the record, after the maneuver.
 
         ln(|v|_stop / |v|_a) / (t_stop − t_a), t_a the first sample after the maneuver's end
-        where |v(L)| reached a thousandth of its final value; None when there is no such span.
-        A test compares it with the linearized growth rate at the final spin.
+        where |v(L)| reached a thousandth of its final value. A run that diverges before the
+        maneuver ends gets the rate of its last tenfold growth instead (``summary()`` says
+        which: ``growth_rate_basis``); None when neither span exists. Tests compare both
+        with the linearized growth rate at the spin reached.
         """
+        return self._growth()[0]
+
+    def _growth(self) -> tuple[float | None, str | None]:
         tip = np.abs(self.tip_deflection_m)
         final = tip[-1]
+        if final <= 0:
+            return None, None
         reached = np.nonzero((tip >= final * 1e-3) & (self.t_s >= self.maneuver.end_s))[0]
-        if final <= 0 or reached.size == 0 or self.t_s[-1] <= self.t_s[reached[0]]:
-            return None
-        a = reached[0]
-        return float(np.log(final / tip[a]) / (self.t_s[-1] - self.t_s[a]))
+        if reached.size and self.t_s[-1] > self.t_s[reached[0]]:
+            a = reached[0]
+            return (float(np.log(final / tip[a]) / (self.t_s[-1] - self.t_s[a])),
+                    "after the maneuver")
+        # diverged while the spin was still rising: the rate of the last tenfold growth,
+        # a local value (the spin, and with it the rate, changes along the record)
+        decade = np.nonzero(tip >= final * 0.1)[0]
+        if decade.size and self.t_s[-1] > self.t_s[decade[0]]:
+            a = decade[0]
+            return (float(np.log(final / tip[a]) / (self.t_s[-1] - self.t_s[a])),
+                    "during the maneuver: the last tenfold growth, the spin still rising")
+        return None, None
 
     def summary(self) -> dict:
         """The ``flexsat simulate --json`` summary (see the CLI)."""
@@ -108,7 +123,8 @@ class Trajectory:
             "diverged_at_s": float(self.t_stop_s) if self.status == "diverged" else None,
             "stop_reason": self.stop_reason,
             "verdict": _verdict(self.status),
-            "growth_rate_1_s": self.growth_rate_1_s() if self.status == "diverged" else None,
+            "growth_rate_1_s": self._growth()[0] if self.status == "diverged" else None,
+            "growth_rate_basis": self._growth()[1] if self.status == "diverged" else None,
             "peak_tip_deflection_m": float(tip.max()),
             "residual_tip_amplitude_m": float(tip[after].max()) if after.any() else None,
             "peak_omega_rad_s": float(np.max(np.abs(self.omega_rad_s))),

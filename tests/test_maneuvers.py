@@ -235,3 +235,20 @@ def test_vectorized_invariants_equal_the_equations_energies(model, full):
         t2 = eom.kinetic_energy(eta, still)
         t0 = eom.kinetic_energy(eta, np.concatenate([[rate[i]], 0 * eta_dot[1:]]))
         assert jacobi[i] == pytest.approx(t2 + eom.potential_energy(eta) - t0, rel=1e-12)
+
+
+def test_divergence_during_the_spin_up_has_a_local_growth_rate():
+    # TLAM spun to 4 rad/s in 15 s diverges at ~10 s, before the spin-up ends: the rate of
+    # the last tenfold growth lies between the linearized TLAM growth rates at the spins at
+    # the start and at the end of that decade (measured 2.37 in [2.23, 2.73] 1/s)
+    from amm import frequencies
+
+    run = simulate(SAT, SpinUp(4.0, 15.0), "tlam", 60.0, modes=5)
+    summary = run.summary()
+    assert summary["status"] == "diverged" and run.t_s[-1] < 15.0
+    assert summary["growth_rate_basis"].startswith("during the maneuver")
+    tip = np.abs(run.tip_deflection_m)
+    start = np.nonzero(tip >= 0.1 * tip[-1])[0][0]
+    low, high = (frequencies(SAT, float(run.omega_rad_s[i]), "tlam").growth_rate_1_s[0]
+                 for i in (start, -1))
+    assert low < summary["growth_rate_1_s"] < high
