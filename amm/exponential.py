@@ -28,6 +28,8 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numba as nb
 import numpy as np
 import scipy.linalg
@@ -53,6 +55,7 @@ _SERIES_RATIO = np.array([[1.0 / ((2 * p + m - 1) * (2 * p + m)) for p in range(
                           for m in range(6)])
 
 
+@dataclass(frozen=True, eq=False)
 class ModalSplit:
     """The rest problem's modes, in the layout the compiled integrator reads.
 
@@ -75,26 +78,35 @@ class ModalSplit:
     hub_load : ndarray
         Simplified model, prescribed hub: Ψ_qᵀV2ᵀ, the modal load per unit θ̈.
     lean : bool
-        N is evaluated directly in modal coordinates (simplified model) instead of through
-        :func:`amm.kernels.rhs`.
+        N is evaluated directly in modal coordinates (simplified model, ``spin`` given)
+        instead of through :func:`amm.kernels.rhs`.
     """
 
-    def __init__(self, mu, psi, to_modal, positions, velocities, tip, spin=None,
-                 hub_row=None, hub_load=None):
-        self.mu, self.psi, self.to_modal = mu, psi, to_modal
-        self.positions, self.velocities, self.tip = positions, velocities, tip
-        m = mu.size
-        self.lean = spin is not None
-        self.spin = np.ascontiguousarray(spin) if self.lean else np.zeros((m, m))
-        self.hub_row = np.zeros(m) if hub_row is None else np.ascontiguousarray(hub_row)
-        self.hub_load = np.zeros(m) if hub_load is None else np.ascontiguousarray(hub_load)
+    mu: np.ndarray
+    psi: np.ndarray
+    to_modal: np.ndarray
+    positions: np.ndarray
+    velocities: np.ndarray
+    tip: np.ndarray
+    spin: np.ndarray | None = None
+    hub_row: np.ndarray | None = None
+    hub_load: np.ndarray | None = None
+
+    @property
+    def lean(self) -> bool:
+        return self.spin is not None
 
     def as_tuple(self) -> tuple:
         """The tuple passed to :func:`integrate`, for one run: its last entry is the step
         controller's memory (the previous step's error), which :func:`integrate` reads and
         leaves for the next chunk, so a run in chunks takes the steps of one call."""
+        m = self.mu.size
+
+        def given(array, shape):
+            return np.zeros(shape) if array is None else np.ascontiguousarray(array)
+
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
-                self.spin, self.hub_row, self.hub_load,
+                given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
                 np.array([int(self.lean)], dtype=np.int64), np.ones(1))
 
 
