@@ -17,6 +17,7 @@ import fcntl
 import os
 import re
 import shutil
+import stat
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -118,8 +119,16 @@ def prepare_target(out_dir: str | os.PathLike) -> Path:
     if not os.access(parent, os.W_OK | os.X_OK):
         raise UsageError(f"--out: the output folder's parent {str(Path(user).parent)!r} "
                          "is not writable")
-    if target.exists() or target.is_symlink():
-        if not target.is_dir():
+    # one stat, not exists() then is_dir(): outside the lock another run may rename the
+    # folder away between two calls, which is a swap in progress, not a file in the way
+    try:
+        is_folder = stat.S_ISDIR(os.stat(target).st_mode)
+    except FileNotFoundError:
+        is_folder = None
+        if os.path.islink(target):
+            raise UsageError(f"--out {user!r} is a broken symbolic link") from None
+    if is_folder is not None:
+        if not is_folder:
             raise UsageError(f"--out {user!r} exists and is not a folder")
         if Path.cwd().resolve() == target or target in Path.cwd().resolve().parents:
             raise UsageError(f"--out {user!r} is the current folder or holds it; the report "
