@@ -43,11 +43,28 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
-SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _IVEC, _VEC)
+SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, _IVEC, _VEC)
 _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
     nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
 _SERIES_BELOW = 0.5
+DAMP_ABOVE = 1.0
+"""A damped mode's free oscillation is damped only in steps with ωh ≥ 1, where the step does not
+resolve it; below, it is integrated exactly."""
+AXIAL_STEP_LIMIT = 10.0 * np.pi
+"""The full model's steps are at most ω_a h = 10π (five periods of the lowest axial mode): beyond,
+the damping factor per step exp(−ζω_a h) is below 0.05 and the step would slave the axial field
+to the slow manifold of its quadrature, a truncated model (measured with the free part dropped
+altogether: a tip error floor of 1.2e-8 m on the τ0 = 300 N·m slew as h → 0)."""
+AXIAL_DAMPING_RATIO = 0.1
+"""Damping ratio ζ of the full model's axial modes in the steps that do not resolve them
+(docs/theory/exponential-integrator.md). Their free vibration, set off by a kink of the load
+(amplitude ~2.5e-11 m in the τ0 = 300 N·m slew), reaches the bending through the Coriolis
+coupling at ω_a, and with ω_a h > 1 the step's quadrature aliases it; neither error estimate
+sees that. Measured on the τ0 = 300 N·m and 50 N·m slews and the 2 rad/s spin-up, 0–40 s, at
+13 tolerances from 1e-6 to 1e-10 (tip error against DOP853 at rtol 1e-11, divided by rtol):
+undamped 0.1–744, ζ = 0.01: 0.1–4.2 (both without :data:`AXIAL_STEP_LIMIT`), ζ = 0.1 with it:
+0.0–6.1."""
 _FACTORIAL = np.array([1.0, 1.0, 2.0, 6.0, 24.0, 120.0])
 _SERIES_TERMS = 8
 # c_m = (1/m!) Σ_p Π_{i<=p} x/((2i + m − 1)(2i + m)): the ratio of term p to term p − 1
@@ -77,6 +94,8 @@ class ModalSplit:
         Simplified model, free hub: θ per unit modal coordinate (Ψ's hub row).
     hub_load : ndarray
         Simplified model, prescribed hub: Ψ_qᵀV2ᵀ, the modal load per unit θ̈.
+    damping : ndarray
+        Damping ratio ζ of each mode's free oscillation in steps with ωh ≥ 1 (0: exact).
     lean : bool
         N is evaluated directly in modal coordinates (simplified model, ``spin`` given)
         instead of through :func:`amm.kernels.rhs`.
@@ -91,6 +110,7 @@ class ModalSplit:
     spin: np.ndarray | None = None
     hub_row: np.ndarray | None = None
     hub_load: np.ndarray | None = None
+    damping: np.ndarray | None = None
 
     @property
     def lean(self) -> bool:
@@ -107,11 +127,13 @@ class ModalSplit:
 
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
-                np.array([int(self.lean)], dtype=np.int64), np.ones(1))
+                given(self.damping, m), np.array([int(self.lean)], dtype=np.int64), np.ones(1))
 
 
 def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
-                velocities: np.ndarray, tip_physical: np.ndarray) -> ModalSplit:
+                velocities: np.ndarray, tip_physical: np.ndarray,
+                damped_block: np.ndarray | None = None,
+                damping_ratio: float = AXIAL_DAMPING_RATIO) -> ModalSplit:
     """Modes of the rest problem ``K0 ψ = μ M0 ψ`` for the exponential integrator.
 
     Parameters
@@ -123,12 +145,42 @@ def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
         Indices of each generalized coordinate and of its rate in the physical state.
     tip_physical : ndarray
         Tip deflection per unit generalized coordinate (m per coordinate unit).
+    damped_block : array_like of int, optional
+        Coordinates uncoupled from the others in ``M0`` and ``K0`` (the full model's axial
+        field) whose modes' free oscillation is damped with ``damping_ratio`` in steps with
+        ωh ≥ 1 (:data:`DAMP_ABOVE`). Their modes are computed on their own, so none mixes with
+        another block's mode of nearly the same frequency.
+    damping_ratio : float
+        ζ of the damped block's modes (default :data:`AXIAL_DAMPING_RATIO`).
 
     Returns
     -------
     ModalSplit
     """
-    mu, psi = scipy.linalg.eigh(stiffness, mass)
+    size = mass.shape[0]
+    blocks = [np.arange(size)]
+    if damped_block is not None:
+        damped_block = np.asarray(damped_block, dtype=np.int64)
+        rest = np.setdiff1d(blocks[0], damped_block)
+        if np.any(mass[np.ix_(damped_block, rest)]) or np.any(stiffness[np.ix_(damped_block,
+                                                                                rest)]):
+            raise ValueError("the damped block must be uncoupled in the rest mass and "
+                             "stiffness")
+        blocks = [rest, damped_block]
+    mu = np.zeros(size)
+    psi = np.zeros((size, size))
+    damping = np.zeros(size)
+    column = 0
+    for b, index in enumerate(blocks):
+        values, vectors = scipy.linalg.eigh(stiffness[np.ix_(index, index)],
+                                            mass[np.ix_(index, index)])
+        columns = np.arange(column, column + index.size)
+        mu[columns] = values
+        psi[np.ix_(index, columns)] = vectors
+        damping[columns] = damping_ratio if b == 1 else 0.0
+        column += index.size
+    order = np.argsort(mu, kind="stable")
+    mu, psi, damping = mu[order], psi[:, order], damping[order]
     # the rigid hub mode comes out as ±ε·max μ; it is exactly zero
     mu = np.where(np.abs(mu) <= 1e-12 * max(float(np.max(np.abs(mu))), 1.0), 0.0, mu)
     if np.any(mu < 0):
@@ -137,7 +189,8 @@ def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
     return ModalSplit(np.ascontiguousarray(mu), psi, np.ascontiguousarray(psi.T @ mass),
                       np.ascontiguousarray(positions, dtype=np.int64),
                       np.ascontiguousarray(velocities, dtype=np.int64),
-                      np.ascontiguousarray(tip_physical @ psi))
+                      np.ascontiguousarray(tip_physical @ psi),
+                      damping=damping if damped_block is not None else None)
 
 
 @nb.njit(nb.void(_F, _VEC), cache=True, no_cpython_wrapper=True)
@@ -160,27 +213,48 @@ def _coefficients(s, c):
         c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
 
 
-def oscillator_coefficients(s: float) -> np.ndarray:
-    """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs)."""
+@nb.njit(nb.void(_F, _F, _VEC), cache=True, no_cpython_wrapper=True)
+def _damp(s, rho, c):
+    """Scale the free oscillation in the coefficients of :func:`_coefficients` by ρ
+    (c0 = cos s and c1 = sin s / s times ρ, the recursion c_(m+2) = (1/m! − c_m)/s² kept):
+    ρ = 0 gives the polynomial particular solution of the oscillator forced by the step's
+    interpolated load (the mode's slow manifold), ρ = 1 the exact solution. For s ≥ ½ only
+    (no cancellation)."""
+    s2 = s * s
+    c[0] *= rho
+    c[1] *= rho
+    for m in range(4):
+        c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
+
+
+def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
+    """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs), with
+    the free oscillation scaled by ``rho`` (1: exact; s ≥ ½ when ``rho`` < 1)."""
     c = np.zeros(6)
-    _call_coefficients(float(s), c)
+    _call_coefficients(float(s), float(rho), c)
     return c
 
 
-@nb.njit(nb.void(_F, _VEC), cache=True)
-def _call_coefficients(s, c):
+@nb.njit(nb.void(_F, _F, _VEC), cache=True)
+def _call_coefficients(s, rho, c):
     _coefficients(s, c)
+    if rho != 1.0:
+        _damp(s, rho, c)
 
 
-@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC), cache=True, no_cpython_wrapper=True)
-def _step_coefficients(h, theta, omega, phi, prop, c):
+@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
+def _step_coefficients(h, theta, omega, phi, prop, c, damping):
     """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
     position coefficient, row 2j+1 the velocity one, for j = 0, 1, … (up to 3) the operators
     θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh); ``c`` is
-    scratch of six."""
+    scratch of six. A mode with ``damping`` ζ > 0 in a step with ωh ≥ 1 has its free
+    oscillation damped by ρ = exp(−ζωθh) (:func:`_damped_coefficients`; θ ≥ ½ here)."""
     tau = theta * h
     for k in range(omega.size):
-        _coefficients(omega[k] * tau, c)
+        s = omega[k] * tau
+        _coefficients(s, c)
+        if damping[k] > 0.0 and omega[k] * h >= DAMP_ABOVE:
+            _damp(s, np.exp(-damping[k] * s), c)
         power = theta
         for j in range(phi.shape[0] // 2):
             phi[2 * j, k] = power * tau * c[j + 2]
@@ -298,8 +372,8 @@ _CHECK = 0.75
 
 
 @nb.njit(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
-                 nb.float64[:, :, ::1], _MAT, _VEC), cache=True, no_cpython_wrapper=True)
-def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
+                 nb.float64[:, :, ::1], _MAT, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
+def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping):
     """The step's coefficients per mode: ``table[s, j, 0|1]`` the position and velocity
     weights of load j in stage s + 2 (s = 4: the result; s = 5: the dense state at ¾ of the
     step, where N is checked), ``prop[0|1|2]`` E(½h), E(h), E(¾h), and ``defect`` the weights
@@ -311,9 +385,9 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
     a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;
     b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3.
     """
-    _step_coefficients(h, 0.5, omega, half, prop[0], scratch)
-    _step_coefficients(h, 1.0, omega, full, prop[1], scratch)
-    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch)
+    _step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping)
+    _step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping)
+    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping)
     table[:] = 0.0
     for r in range(2):
         for k in range(omega.size):
@@ -356,8 +430,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
     ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike.
     """
-    (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, lean_flag,
-     memory) = split
+    (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
+     lean_flag, memory) = split
     ints, reals, ops, vecs = system
     lean = lean_flag[0] != 0
     m = mu.size
@@ -388,6 +462,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     error_time = np.zeros((1, 2 * m))
     dense_prop = np.zeros((3, m))
     scratch = np.zeros(6)
+    undamped = np.zeros(m)
     h_coefficients = -1.0
     y_out = np.zeros((t_out.size, n))
     y_new = np.zeros((1, n))
@@ -434,7 +509,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 h = t_end - t
             if h != h_coefficients:
                 # a step of the same size (fixed steps, the cap) reuses them
-                _tableau(h, omega, half, full, check, table, prop, defect, scratch)
+                _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping)
                 h_coefficients = h
         row = 0
         t_load = t0
@@ -515,7 +590,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while out_i < t_out.size and t_out[out_i] <= t_new:
             # the same quadrature over [t, t + θh]: third order, the step's result at θ = 1
             theta = (t_out[out_i] - t) / h
-            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch)
+            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped)
             for k in range(m):
                 a = modal[0, k]
                 b = modal[0, m + k]
@@ -531,6 +606,17 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                         x += g
                     else:
                         v += g
+                if damping[k] > 0.0 and omega[k] * h >= DAMP_ABOVE:
+                    # ρ × the exact interpolant + (1 − ρ) × the slow manifold of the
+                    # quadratic p through N1, N5, N4 (x = p/μ − p''/μ², ẋ = p'/μ): at θ = 1
+                    # what the step's damped coefficients give
+                    rho = np.exp(-damping[k] * omega[k] * theta * h)
+                    n1, n5, n4 = loads[0, k], loads[4, k], loads[3, k]
+                    d1 = (-3.0 * n1 + 4.0 * n5 - n4) / h
+                    d2 = (2.0 * n1 - 4.0 * n5 + 2.0 * n4) / (h * h)
+                    p = n1 + theta * h * (d1 + theta * h * d2)
+                    x = rho * x + (1.0 - rho) * (p - 2.0 * d2 / mu[k]) / mu[k]
+                    v = rho * v + (1.0 - rho) * (d1 + 2.0 * theta * h * d2) / mu[k]
                 modal[1, k] = x
                 modal[1, m + k] = v
             _to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
@@ -612,7 +698,9 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     velocities[block] = offset + 2 * n1 + n + np.arange(n)
     tip = np.zeros(size)
     tip[block] = tip2
-    split = modal_split(mass, stiffness, positions, velocities, tip)
+    # the axial modes' free vibration is damped where a step does not resolve it
+    split = modal_split(mass, stiffness, positions, velocities, tip,
+                        np.arange(hub, hub + n1) if full else None, AXIAL_DAMPING_RATIO)
     if full:
         return split
     psi_q = split.psi[block]

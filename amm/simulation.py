@@ -73,22 +73,6 @@ the cap the error control thrashes at the stability limit (measured on the τ0 =
 0–15 s, rtol 1e-8: 25657 steps + 6487 rejected, against 21669 steps and none with the cap;
 tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
-def axial_step_cap(lowest_axial_rad_s: float, rtol: float) -> float:
-    """Exponential integrator, full model: the step cap κ/ω_a (s), ω_a the lowest axial
-    frequency of the structure at rest, κ = 4 (rtol/1e-7)^¼ within [0.5, 4].
-
-    The axial field's free oscillation (excited by a kink of the load, e.g. the end of the
-    torque pulse) reaches the bending through the Coriolis and hub-inertia coupling at ω_a;
-    with ω_a h > 1 the step's quadrature aliases it, and neither error estimate sees the
-    aliasing, whose effect on the tip grows steadily while the hub coasts. Measured on the
-    τ0 = 300 N·m slew (ω_a = 802 rad/s) against DOP853 with a step of 8.3e-5 s, tip error
-    after 25 s of coasting: κ = 8: 3e-7 m, 4: 1–5e-9 m, 2: 2e-10 m, 0.5: 1e-11 m, about as
-    κ⁴; the rule keeps the error below rtol × (1 m) on that case.
-    """
-    kappa = min(4.0, max(0.5, 4.0 * (rtol / 1e-7) ** 0.25))
-    return kappa / lowest_axial_rad_s
-
-
 DEFAULT_SAMPLES = 1001
 DEFAULT_MAX_STEPS = 2_000_000
 """Step budget of one run: ~10 s of the full model at n = 5 (60 600 steps per 40 s of
@@ -186,14 +170,14 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
         variant = kernels.VARIANT_MODAL
     system = compiled_system(matrices, variant, free, foam, maneuver.kernel_code)
     if method == "exponential":
-        from .exponential import rest_split
+        from .exponential import AXIAL_STEP_LIMIT, rest_split
 
-        # no stability cap: the oscillators of the rest problem are integrated exactly
+        # no stability cap: the oscillators of the rest problem are integrated exactly (the
+        # full model's axial modes damped where a step does not resolve them)
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
         cap = np.inf
         if axial == "dynamic":
-            lowest_axial = float(np.sqrt(np.min(axial_modes(matrices)[0])))
-            cap = axial_step_cap(lowest_axial, rtol)
+            cap = AXIAL_STEP_LIMIT / float(np.sqrt(np.min(axial_modes(matrices)[0])))
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
                        n_state - 2 * n, tip2, split=split, method=method), system)
     omega_max = _highest_frequency(matrices, axial == "dynamic")
@@ -365,7 +349,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     t_end = float(t_end_s)
     estimate = int(np.ceil(t_end / prepared.max_step_s))
     if fixed_step_s is None and estimate > max_steps:
-        reason = ("the resolution of the lowest axial mode" if prepared.split is not None
+        reason = ("five periods of the lowest axial mode" if prepared.split is not None
                   else "the fastest mode's stability")
         raise StepBudgetError(estimate, int(max_steps), t_end, prepared.max_step_s, reason)
     t_out = np.linspace(0.0, t_end, int(samples))

@@ -64,7 +64,7 @@ def test_lean_load_equals_the_kernel_path(maneuver):
     # amm.kernels.rhs and the transforms: the two paths differ by round-off only
     prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", method="exponential")
     lean = prepared.split
-    general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8],
+    general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8], lean[9],
                           np.zeros(1, dtype=np.int64), np.ones(1))
     t_out = np.linspace(0.0, 12.0, 25)
     results = []
@@ -78,24 +78,59 @@ def test_lean_load_equals_the_kernel_path(maneuver):
     assert np.max(np.abs(results[0][0] - results[1][0])) <= 1e-10 * scale
 
 
-@pytest.mark.parametrize("full,modes,maneuver,t_end,bound", [
-    (False, 5, SLEW, 40.0, 5e-8), (True, 5, SLEW, 40.0, 5e-9),
-    (False, 40, SLEW, 40.0, 5e-8), (False, 5, SpinUp(1.0, 15.0), 30.0, 2e-8),
-    (True, 5, SpinUp(1.0, 15.0), 30.0, 1e-10)])
-def test_agrees_with_dop853(full, modes, maneuver, t_end, bound):
-    # default rtol 1e-8; measured tip errors against DOP853 at 1e-11: slew 7.6e-9 (n = 5),
-    # 4.2e-10 (full), 1.2e-8 (n = 40); spin-up 3.9e-9 and 1.1e-12 (full: its step is capped
-    # by the axial resolution rule). The bounds leave a factor 4–10.
+@pytest.mark.parametrize("full,modes,maneuver,t_end,rtol,bound", [
+    (False, 5, SLEW, 40.0, 1e-8, 5e-8), (True, 5, SLEW, 40.0, 1e-9, 1e-8),
+    (False, 40, SLEW, 40.0, 1e-8, 5e-8), (False, 5, SpinUp(1.0, 15.0), 30.0, 1e-8, 2e-8),
+    (True, 5, SpinUp(1.0, 15.0), 30.0, 1e-8, 2e-9)])
+def test_agrees_with_dop853(full, modes, maneuver, t_end, rtol, bound):
+    # measured tip errors against DOP853 at 1e-11: slew 7.6e-9 (n = 5, rtol 1e-8), 2.8e-9
+    # (full, rtol 1e-9; 3.0e-8 at 1e-8: the full model's error is ~3 rtol × 1 m), 1.2e-8
+    # (n = 40); spin-up 3.9e-9 and 5.6e-10 (full). The bounds leave a factor 3.5–7.
     reference = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
                          rtol=1e-11, atol=1e-13, method="compiled")
     trajectory = simulate(SAT, maneuver, "foam", t_end, modes=modes, full=full, samples=301,
-                          method="exponential")
+                          method="exponential", rtol=rtol, atol=rtol * 1e-2)
     assert trajectory.status == "ok"
     assert _tip_error(reference, trajectory) < bound
     if full:
-        # the axial coordinates are O(1e-5 m): held to the absolute tolerance (atol 1e-10;
-        # measured 2e-12 m on the slew)
+        # the axial coordinates are O(1e-5 m): held to 1e-10 m (measured 2.5e-11 m on the
+        # slew: the amplitude of the free axial vibration, which the damping removes)
         assert np.max(np.abs(trajectory.q1 - reference.q1)) < 1e-10
+
+
+def test_damped_coefficients_give_the_slow_manifold():
+    # with the free oscillation dropped (ρ = 0) one step of ẍ = −ω²x + g(t) from any state
+    # lands on the particular solution: g = g0 gives x = g0/ω², ẋ = 0; g = g1 t/h gives
+    # x = g(h)/ω², ẋ = ġ/ω² (positions h²c2, h²c3; rates h c1, h c2 per unit load)
+    omega, h = 800.0, 0.01
+    s = omega * h
+    c = exponential.oscillator_coefficients(s, 0.0)
+    assert c[0] == 0.0 and c[1] == 0.0
+    assert h * h * c[2] == pytest.approx(1.0 / omega**2, rel=1e-14)
+    assert h * h * c[3] == pytest.approx(1.0 / omega**2, rel=1e-14)
+    assert h * c[2] == pytest.approx(1.0 / (h * omega**2), rel=1e-14)
+    exact = exponential.oscillator_coefficients(s)
+    np.testing.assert_array_equal(exponential.oscillator_coefficients(s, 1.0), exact)
+    # in between, the coefficients are the linear blend of the two
+    half = exponential.oscillator_coefficients(s, 0.5)
+    np.testing.assert_allclose(half, 0.5 * (exact + c), rtol=1e-13, atol=1e-18)
+
+
+def test_axial_damping_removes_the_aliasing(monkeypatch):
+    # undamped, the full model's free axial vibration is aliased by steps with ω_a h > 1
+    # (measured at rtol 1e-9: tip error 7.4e-7 m, against 2.8e-9 m damped), which neither
+    # error estimate sees
+    reference = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401, rtol=1e-11,
+                         atol=1e-13, method="compiled")
+    errors = {}
+    for ratio in (exponential.AXIAL_DAMPING_RATIO, 0.0):
+        monkeypatch.setattr(exponential, "AXIAL_DAMPING_RATIO", ratio)
+        trajectory = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401, rtol=1e-9,
+                              atol=1e-11, method="exponential")
+        errors[ratio] = _tip_error(reference, trajectory)
+    damped, undamped = errors.values()
+    assert damped < 1e-8
+    assert undamped > 1e-7
 
 
 @pytest.mark.slow
@@ -103,15 +138,15 @@ def test_full_model_coast_against_a_fine_dop853(monkeypatch):
     # DOP853's own step on the full model is capped at 0.8 of its stability limit for the
     # top axial mode (hω = 4.8, accurate only because those modes carry little); with the cap
     # at 0.1 (8.3e-5 s, 485 000 steps) it is a reference for the axial–bending coupling that
-    # the axial resolution rule of the exponential method is about (measured 4e-10 m)
+    # the damping of the unresolved axial modes is about (measured 2.7e-9 m at rtol 1e-9)
     import amm.simulation as simulation
 
     monkeypatch.setattr(simulation, "STABILITY_FRACTION", 0.1)
     fine = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401, rtol=1e-11, atol=1e-13,
                     method="compiled", max_steps=10**7)
     trajectory = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401,
-                          method="exponential")
-    assert _tip_error(fine, trajectory) < 5e-9
+                          method="exponential", rtol=1e-9, atol=1e-11)
+    assert _tip_error(fine, trajectory) < 1e-8
 
 
 @pytest.mark.parametrize("full", [False, True])
