@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 from dataclasses import replace
 
 import pytest
@@ -13,6 +14,7 @@ from amm.maneuvers import TorqueSlew
 from amm.simulation import simulate
 from compare.cli import main
 from compare.scenes.beam_scene import PAPER_SCENE, amm_satellite
+from compare.selection.maneuvers import integrator_rtol
 from compare.sweeps.cases import SAMPLES
 from compare.sweeps.grid import grid, parse_parameter
 from compare.sweeps.journal import JOURNAL_NAME
@@ -69,24 +71,110 @@ def test_cli_refuses_bad_param_without_writing(tmp_path, capsys):
     assert err.count("\n") == 1 and not out.exists()
 
 
+ACCURACY_REL = ("estimated_error_rel", "tolerance_rel", "total_estimated_error_rel")
+
+
 def test_frequency_sweep_equals_single_calls(tmp_path, capsys):
-    """Each row is what ``amm.frequencies`` gives for that speed and tip mass, to round-off."""
+    """Each row is what ``amm.frequencies`` gives with the selected modes, to round-off."""
     out = tmp_path / "f"
     assert main(["sweep", "--kind", "frequencies", "--model", "foam", "--param",
-                 "omega=0:3:4", "--param", "tip_mass=0,5", "--count", "3", "--out",
-                 str(out)]) == 0
-    assert "8 cases (8 ok)" in capsys.readouterr().out
+                 "omega=0:3:4", "--param", "tip_mass=0,5", "--count", "3", "--rtol", "1e-4",
+                 "--full", "--out", str(out)]) == 0
+    assert "8 cases (8 ok); ran 8" in capsys.readouterr().out
     rows = _rows(out)
     assert [float(r["omega"]) for r in rows[:2]] == [0.0, 0.0]
     for row in rows:
-        satellite = amm_satellite(replace(PAPER_SCENE, tip_mass=float(row["tip_mass"])))
-        direct = amm.frequencies(satellite, float(row["omega"]), "foam")
+        # every answer says how accurate it is, and the full model chosen meets 1e-4
+        assert all(math.isfinite(float(row[k])) for k in ACCURACY_REL)
+        assert float(row["estimated_error_rel"]) <= float(row["tolerance_rel"]) == 1e-4
+        assert row["met"] == "True" and row["model_explicit"] == "False"
+        assert row["model_route"] == "amm" and row["model_full"] == "True"
+        satellite = amm_satellite(replace(PAPER_SCENE, tip_mass=float(row["tip_mass"])),
+                                  hub="prescribed")
+        direct = amm.frequencies(satellite, float(row["omega"]), "foam",
+                                 modes=int(row["model_modes"]), full=True)
         for k in range(3):
             got = float(row[f"mode{k + 1}_frequency_hz"])
             assert got == pytest.approx(direct.frequencies_hz[k], rel=1e-12)
+    # the tip mass slows the cantilever basis down: more modes for the same tolerance
+    assert int(rows[1]["model_modes"]) > int(rows[0]["model_modes"])
     summary = _summary(out)
     assert summary["cases"] == 8 and summary["statuses"] == {"ok": 8}
+    assert summary["not_met"] == 0 and summary["settings"]["rtol"] == 1e-4
     assert summary["backend"] == "serial" and summary["cases_per_s"] > 0
+
+
+def test_selected_frequencies_equal_flexsat_frequencies(tmp_path, capsys):
+    """A row and ``flexsat frequencies --json`` on the same case: the same model, the same
+    numbers and the same estimate (the simplified model's axial effect included)."""
+    out = tmp_path / "f"
+    assert main(["sweep", "--kind", "frequencies", "--param", "omega=1.5", "--count", "3",
+                 "--out", str(out)]) == 0
+    report = capsys.readouterr().out
+    assert "1 not meeting their tolerance (met = False, 1 by the axial field" in report
+    assert main(["frequencies", "--method", "amm", "--model", "foam", "--omega", "1.5",
+                 "--count", "3", "--json"]) == 0
+    single = json.loads(capsys.readouterr().out)
+    row = _rows(out)[0]
+    assert int(row["model_modes"]) == single["modes"] == single["model_record"]["n"]
+    for k in range(3):
+        assert float(row[f"mode{k + 1}_frequency_hz"]) == single["frequencies_hz"][k]
+    assert float(row["estimated_error_rel"]) == single["estimated_error"]
+    assert float(row["tolerance_rel"]) == single["tolerance"] == 1e-6
+    assert float(row["axial_field_effect_rel"]) == single["error_budget"]["axial_field"]
+    assert float(row["total_estimated_error_rel"]) == single["total_estimated_error"]
+    assert row["met"] == str(single["met"]) == "False"
+    assert _summary(out)["not_met"] == 1 and _summary(out)["not_met_cases"] == [0]
+
+
+def _stubby():
+    """Table I's beam with slenderness 70 on a zero-radius hub (docs/theory/full-model.md)."""
+    return replace(PAPER_SCENE, second_moment=PAPER_SCENE.area * 10.0**2 / 70.0**2,
+                   hub_radius=0.0)
+
+
+def test_stubby_fast_beam_at_five_modes_says_it_misses(tmp_path):
+    """γ = 10 on the stubby beam: n = 5 given explicitly is answered but says it misses
+    1e-4 (by about 10x), the selected n meets it; the n = 5 estimate is the real error."""
+    scene = _stubby()
+    omega = 10.0 * math.sqrt(scene.bending_stiffness / (scene.mass_per_length * 10.0**4))
+    parameters = (parse_parameter(f"omega={omega!r}", "frequencies"),)
+    rows = {}
+    for name, settings in (("explicit", {"modes": 5}), ("selected", {})):
+        spec = SweepSpec("frequencies", parameters, scene, full=True, count=3, rtol=1e-4,
+                         settings=settings)
+        summary = run_sweep(spec, tmp_path / name, progress=False).payload
+        assert summary["not_met"] == (1 if name == "explicit" else 0)
+        rows[name] = _rows(tmp_path / name)[0]
+    explicit, selected = rows["explicit"], rows["selected"]
+    assert explicit["status"] == "ok" and explicit["met"] == "False"
+    assert explicit["model_modes"] == "5" and explicit["model_explicit"] == "True"
+    estimate = float(explicit["estimated_error_rel"])
+    assert estimate > 5 * float(explicit["tolerance_rel"])
+    assert selected["met"] == "True" and int(selected["model_modes"]) > 5
+    assert float(selected["estimated_error_rel"]) <= 1e-4
+    # the independent check: n = 5 is off from the selected model by what it said, within
+    # the lower-bound estimator's measured range (docs/guide/model-selection.md)
+    actual = max(abs(float(explicit[f"mode{k}_frequency_hz"])
+                     / float(selected[f"mode{k}_frequency_hz"]) - 1) for k in (1, 2, 3))
+    assert 0.8 * estimate <= actual <= 2.0 * estimate
+
+
+def test_a_case_no_model_can_answer_is_unanswered_and_exits_1(tmp_path, capsys):
+    """A tip mass of 5 kg needs more than 32 cantilever modes for 1e-6: no answer, no
+    number, and the sweep's exit code says so after writing its table."""
+    out = tmp_path / "u"
+    code = main(["sweep", "--kind", "frequencies", "--param", "tip_mass=0,5", "--out",
+                 str(out)])
+    err = capsys.readouterr().err
+    assert code == 1 and "1 of 2 cases failed or were unanswered" in err
+    assert err.count("\n") == 1
+    rows = _rows(out)
+    assert [r["status"] for r in rows] == ["ok", "unanswered"]
+    assert rows[1]["mode1_frequency_hz"] == "" and rows[1]["met"] == ""
+    assert "no model meets rtol 1e-06" in rows[1]["note"]
+    errors = _summary(out)["errors"]
+    assert [(e["case"], e["status"]) for e in errors] == [(1, "unanswered")]
 
 
 def test_unstable_case_is_reported_with_growth_rate(tmp_path):
@@ -122,18 +210,69 @@ def test_resume_skips_finished_and_keeps_failures(tmp_path):
 
 
 def test_torque_sweep_in_worker_processes_equals_simulate(tmp_path, capsys):
+    """Each row is the selector's run at the chosen n: ``simulate`` with those modes and the
+    integrator tolerance tied to the tip tolerance gives the same numbers."""
     out = tmp_path / "t"
     assert main(["sweep", "--param", "tau0=100,300", "--param", "t_end=5", "--workers", "2",
-                 "--out", str(out)]) == 0
+                 "--full", "--out", str(out)]) == 0
     assert "processes backend" in capsys.readouterr().out
+    rtol = integrator_rtol(1e-6, PAPER_SCENE.length)
     for row in _rows(out):
+        assert row["status"] == "ok" and row["met"] == "True" and row["model_full"] == "True"
+        assert float(row["estimated_error_m"]) <= 0.5 * float(row["tolerance_m"]) == 5e-7
+        assert float(row["total_estimated_error_m"]) == float(row["estimated_error_m"])
         direct = simulate(amm.PAPER_SATELLITE, TorqueSlew(float(row["tau0"]), 15.0), "foam",
-                          5.0, samples=SAMPLES).summary()
+                          5.0, modes=int(row["model_modes"]), full=True, rtol=rtol,
+                          atol=1e-2 * rtol, samples=SAMPLES).summary()
         # the same compiled algorithm on the same input: bit-for-bit up to summation order
         assert float(row["peak_tip_deflection_m"]) == pytest.approx(
             direct["peak_tip_deflection_m"], rel=1e-12)
         assert int(row["steps"]) == direct["steps"]
-    assert _summary(out)["workers"] == 2
+    summary = _summary(out)
+    assert summary["workers"] == 2 and summary["settings"]["atol_tip_m"] == 1e-6
+
+
+def test_resume_reruns_the_cases_whose_tolerance_changed(tmp_path):
+    """The tolerance is part of a case's identity: the same one skips, a new one reruns."""
+    out = tmp_path / "r"
+    parameters = (parse_parameter("omega=0.5,1.5", "frequencies"),)
+
+    def run(rtol):
+        spec = SweepSpec("frequencies", parameters, PAPER_SCENE, count=2, full=True,
+                         rtol=rtol)
+        return run_sweep(spec, out, progress=False).payload
+
+    assert run(None)["ran_now"] == 2
+    again = run(1e-6)  # the default, given: the same cases
+    assert again["ran_now"] == 0 and again["skipped_finished"] == 2
+    loose = run(1e-3)
+    assert loose["ran_now"] == 2 and loose["journal_records_not_in_grid"] == 2
+    rows = _rows(out)
+    assert {r["tolerance_rel"] for r in rows} == {"0.001"}
+    assert all(int(r["model_modes"]) <= 5 for r in rows)  # a looser tolerance, fewer modes
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["--kind", "frequencies", "--param", "omega=1", "--rtol", "0.5"],
+     "--rtol must be in [1e-12, 0.1], got 0.5"),
+    (["--kind", "frequencies", "--param", "omega=1", "--rtol", "nan"], "--rtol must be in"),
+    (["--param", "tau0=1", "--atol-tip", "20"], "--atol-tip must be in [1e-12, 10] m, got 20"),
+    (["--param", "tau0=1", "--param", "length=4,8", "--atol-tip", "5"],
+     "--atol-tip must be in [1e-12, 4] m"),
+    (["--param", "tau0=1", "--atol-tip", "0"], "--atol-tip must be in [1e-12, 10] m"),
+    (["--param", "tau0=1", "--rtol", "1e-3"], "--rtol applies to --kind frequencies only"),
+    (["--kind", "frequencies", "--param", "omega=1", "--atol-tip", "1e-3"],
+     "--atol-tip applies to --kind torque or slew only"),
+    (["--kind", "frequencies", "--method", "fe", "--param", "modes=5"],
+     "--param modes applies to --method amm only"),
+    (["--kind", "frequencies", "--param", "elements=40"],
+     "--param elements applies to --method fe only"),
+])
+def test_cli_refuses_bad_tolerances(argv, message, tmp_path, capsys):
+    out = tmp_path / "s"
+    assert main(["sweep", *argv, "--out", str(out)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and err.count("\n") == 1 and not out.exists()
 
 
 def test_dask_cluster_runs_the_same_cases(tmp_path):

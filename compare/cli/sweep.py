@@ -32,13 +32,22 @@ def _sweep(args: argparse.Namespace) -> str:
     except ValueError as exc:
         raise UsageError(f"flexsat: error: {exc}") from None
     args.scene = args.scene_file
+    if kind == "frequencies" and args.atol_tip is not None:
+        raise UsageError("flexsat: error: --atol-tip applies to --kind torque or slew only "
+                         "(frequency cases take --rtol)")
+    if kind != "frequencies" and args.rtol is not None:
+        raise UsageError("flexsat: error: --rtol applies to --kind frequencies only "
+                         "(maneuver cases take --atol-tip)")
     spec = SweepSpec(kind=kind, parameters=parameters, scene=scene_of(args),
                      scene_source=args.scene_file, model=args.model, method=args.method,
-                     full=args.full, count=args.count)
+                     full=args.full, count=args.count, rtol=args.rtol,
+                     atol_tip_m=args.atol_tip)
     try:
         from compare.sweeps.grid import grid
+        from compare.sweeps.runner import plan
 
         grid(list(parameters))
+        plan(spec)  # tolerance ranges and route sizes, before the folder is made
     except ValueError as exc:
         raise UsageError(f"flexsat: error: {exc}") from None
     summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
@@ -46,17 +55,24 @@ def _sweep(args: argparse.Namespace) -> str:
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary["statuses"].items()))
     rate = summary["cases_per_s"]
     speed = f", {rate:.1f} cases/s" if rate else ""
-    report = (f"{summary['cases']} cases ({statuses}); ran {summary['ran_now']}, skipped "
-              f"{summary['skipped_finished']} finished, {summary['backend']} backend, "
+    accuracy = ""
+    if summary["not_met"]:
+        left_out = summary["not_met_by_left_out"]
+        hint = (f", {left_out} by the axial field the simplified model leaves out: --full"
+                if left_out else "")
+        accuracy = f"{summary['not_met']} not meeting their tolerance (met = False{hint}); "
+    report = (f"{summary['cases']} cases ({statuses}); {accuracy}ran {summary['ran_now']}, "
+              f"skipped {summary['skipped_finished']} finished, {summary['backend']} backend, "
               f"{summary['wall_s']:.2f} s{speed}; wrote {args.out}/results.csv and "
               f"{args.out}/summary.json")
-    failed = summary["statuses"].get("error", 0) + summary["statuses"].get("failed", 0)
+    failed = sum(summary["statuses"].get(s, 0) for s in ("error", "failed", "unanswered"))
     if failed:
         # the table and the summary are written (each failure with its message), but a
-        # script running the sweep must not read a failure as success
-        raise RunFailure(f"flexsat: error: {failed} of {summary['cases']} cases failed, "
-                         f"their errors are in {args.out}/summary.json (--retry-failed reruns "
-                         f"them); {report}")
+        # script running the sweep must not read a failure (or a case no model could
+        # answer to its tolerance) as success
+        raise RunFailure(f"flexsat: error: {failed} of {summary['cases']} cases failed or "
+                         f"were unanswered, their messages are in {args.out}/summary.json "
+                         f"(--retry-failed reruns the errors); {report}")
     return report.replace("; wrote ", "\nwrote ")
 
 
@@ -78,7 +94,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--model", choices=["foam", "tlam", "natural"], default="foam")
     p.add_argument("--method", choices=["amm", "fe"], default="amm",
                    help="route of frequency cases (maneuvers are amm)")
-    p.add_argument("--full", action="store_true", help="assumed-mode full model (axial field)")
+    p.add_argument("--full", action="store_true",
+                   help="full model (axial field); without it the simplified model, with "
+                   "the axial field's measured effect counted in the estimated error")
+    p.add_argument("--rtol", type=float, metavar="R",
+                   help="frequency cases: relative tolerance the chosen model must meet "
+                   "(default 1e-6); a swept or given modes/elements wins and is still "
+                   "estimated")
+    p.add_argument("--atol-tip", type=float, dest="atol_tip", metavar="M",
+                   help="maneuver cases: tip-deflection tolerance in metres the chosen modes "
+                   "must meet (default 1e-6); a swept or given modes wins and is still "
+                   "estimated")
     p.add_argument("--count", type=int, default=5, metavar="K",
                    help="frequencies per case (frequency sweeps)")
     p.add_argument("--workers", type=int, metavar="N",
@@ -86,5 +112,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask cluster at this scheduler address (flexsat[dask])")
     p.add_argument("--retry-failed", action="store_true",
-                   help="run again the cases recorded with an error")
+                   help="run again the cases recorded with status error")
     p.set_defaults(run=_sweep)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import math
 import time
 import traceback
 from dataclasses import asdict, dataclass, field, replace
@@ -35,13 +36,17 @@ class Case:
     method : {"amm", "fe"}
         Route; maneuvers are assumed-mode only.
     full : bool
-        Assumed-mode full model (axial field).
+        Full model (axial field). False is the simplified model, as in ``flexsat
+        frequencies``/``simulate`` without ``--full``: the axial field's effect is still
+        measured and counted in the total estimated error.
     count : int
         Frequencies reported (frequency cases).
     scene : Scene
         The structure, varied fields already applied.
     settings : dict
-        Case settings (``tau0``, ``period``, ``t_end``, ``modes`` ... in SI units).
+        Case settings (``tau0``, ``period``, ``t_end`` ... in SI units; ``modes`` /
+        ``elements`` None for "selected for the tolerance"; the tolerance ``rtol``
+        (frequencies, relative) or ``atol_tip_m`` (maneuvers, m)).
     varied : dict
         The grid values of this case, by parameter name.
     """
@@ -79,43 +84,103 @@ def make_case(index: int, kind: str, model: str, method: str, full: bool, count:
                 dict(varied))
 
 
+def _suffix(units: str) -> str:
+    """Column suffix of an estimate's units: ``rel``, ``m`` or ``s`` (a divergence time)."""
+    if units == "relative":
+        return "rel"
+    return units.split()[0]
+
+
+def _accuracy(answer) -> tuple[dict, list[str]]:
+    """The accuracy columns of one answer, and notes for what they cannot say.
+
+    The estimate's units are in the column names (``_rel`` for spectra, ``_m`` for the tip,
+    ``_s`` for a divergence time), so a table mixing diverged and finished maneuvers keeps
+    the two apart. A non-finite estimate (an explicit model whose richer check ends
+    differently) is written empty with a note: the table holds no inf or NaN.
+    """
+    suffix = _suffix(answer.units)
+    record = answer.model
+    notes: list[str] = []
+
+    def finite(name: str, value):
+        if value is not None and not math.isfinite(value):
+            notes.append(f"{name}: the richer check ends differently (one run diverges), "
+                         "no finite estimate")
+            return None
+        return value
+
+    size_name = "model_modes" if record.route == "amm" else "model_elements"
+    columns = {f"estimated_error_{suffix}": finite("estimated_error", answer.estimated_error),
+               f"tolerance_{suffix}": answer.tolerance,
+               f"total_estimated_error_{suffix}": finite("total_estimated_error",
+                                                         answer.total_error),
+               "met": answer.met}
+    for what, effect in answer.budget.items():
+        columns[f"{what}_effect_{suffix}"] = finite(f"{what} effect", effect)
+    columns |= {"model_route": record.route, size_name: record.size,
+                "model_full": record.full, "model_explicit": record.explicit}
+    return columns, notes
+
+
 def _maneuver_result(case: Case) -> dict:
     from amm.maneuvers import SpinUp, TorqueSlew
-    from amm.simulation import simulate
     from compare.scenes.beam_scene import amm_satellite
+    from compare.selection.maneuvers import select_maneuver
 
     s = case.settings
-    satellite = amm_satellite(case.scene, "in")
     if case.kind == "torque":
-        maneuver = TorqueSlew(s["tau0"], s["period"])
+        maneuver, kind = TorqueSlew(s["tau0"], s["period"]), "torque-slew"
     else:
-        maneuver = SpinUp(s["wf"], s["tf"])
-    summary = simulate(satellite, maneuver, case.model, s["t_end"], modes=s["modes"],
-                       full=case.full, samples=SAMPLES).summary()
+        maneuver, kind = SpinUp(s["wf"], s["tf"]), "spin-up"
+    amm_satellite(case.scene, "in", hub=maneuver.hub)  # bad structure: an error, as above
+    # the trajectory reported is the one the estimate was made on (the selector's run at the
+    # chosen n, integrator tolerance tied to the tip tolerance)
+    answer = select_maneuver(case.scene, maneuver, case.model, s["t_end"], s["atol_tip_m"],
+                             modes=s["modes"], full=case.full, kind=kind)
+    summary = answer.value["summary"]
     keep = ("peak_tip_deflection_m", "residual_tip_amplitude_m", "peak_omega_rad_s",
             "final_omega_rad_s", "energy_drift_rel", "steps", "diverged_at_s")
-    result = {k: summary[k] for k in keep}
-    return {"status": summary["status"], "note": summary["stop_reason"], "result": result}
+    accuracy, notes = _accuracy(answer)
+    result = {k: summary[k] for k in keep} | accuracy
+    if summary["status"] == "diverged":
+        # the estimate is on the divergence time; the tip where the run stopped (past the
+        # 100 L threshold) has none, so it is not written
+        result["peak_tip_deflection_m"] = result["residual_tip_amplitude_m"] = None
+    note = "; ".join(x for x in (summary["stop_reason"], *notes) if x) or None
+    return {"status": summary["status"], "note": note, "result": result}
 
 
 def _frequency_result(case: Case) -> dict:
     from compare.scenes.beam_scene import amm_satellite, fe_beam
+    from compare.selection.spectral import select_spectrum
 
-    s = case.settings
+    s, scene = case.settings, case.scene
+    # build the route's structure first: a varied field out of its range (a negative length)
+    # is bad input, an error naming the field, not a tolerance no model meets
     if case.method == "fe":
+        beam = fe_beam(scene, scene.plane)
+    else:
+        satellite = amm_satellite(scene, scene.plane, hub="prescribed")
+    # as ``flexsat frequencies``: the selector picks the model (explicit modes/elements win
+    # and are still estimated), then the route solves that model for the reported numbers
+    size = {"modes": s["modes"]} if case.method == "amm" else {"elements": s["elements"]}
+    answer = select_spectrum(scene, scene.plane, "prescribed", case.model, [s["omega"]],
+                             case.count, s["rtol"], route=case.method, full=case.full,
+                             **size)
+    chosen = answer.model
+    if chosen.route == "fe":
         from compare.routes import fe_payloads
 
-        payload = fe_payloads.frequencies_payload(fe_beam(case.scene), case.model, s["omega"],
-                                                  case.count, s["elements"])
+        payload = fe_payloads.frequencies_payload(beam, case.model, s["omega"], case.count,
+                                                  chosen.size, full=chosen.full)
     else:
         from compare.routes import amm_payloads
 
-        satellite = amm_satellite(case.scene)
-        payload = amm_payloads.frequencies_payload(satellite, case.model, s["omega"],
-                                                   case.count, modes=s["modes"],
-                                                   full=case.full,
-                                                   matrices=_cached_matrices(
-                                                       satellite, s["modes"], case.full))
+        payload = amm_payloads.frequencies_payload(
+            satellite, case.model, s["omega"], case.count, modes=chosen.size,
+            hub="prescribed", full=chosen.full,
+            matrices=_cached_matrices(satellite, chosen.size, chosen.full))
     result: dict = {}
     for k, (lam, f, g) in enumerate(zip(payload["eigenvalues_rad2_s2"],
                                         payload["frequencies_hz"], payload["growth_rate_1_s"],
@@ -123,9 +188,15 @@ def _frequency_result(case: Case) -> dict:
         result[f"mode{k}_eigenvalue_rad2_s2"] = lam
         result[f"mode{k}_frequency_hz"] = f
         result[f"mode{k}_growth_rate_1_s"] = g
+    accuracy, notes = _accuracy(answer)
+    result |= accuracy
     stable = all(payload["stable"])
-    note = None if stable else "unstable (divergence): see the growth rates"
-    return {"status": "ok" if stable else "unstable", "note": note, "result": result}
+    kinds = sorted({k for k in payload.get("instability") or () if k})
+    if not stable:
+        notes.insert(0, f"unstable ({', '.join(kinds) or 'divergence'}): see the growth rates")
+    notes += payload.get("warnings", [])
+    return {"status": "ok" if stable else "unstable", "note": "; ".join(notes) or None,
+            "result": result}
 
 
 @functools.lru_cache(maxsize=16)
@@ -155,14 +226,20 @@ def run_case(case: Case) -> dict:
     Returns
     -------
     dict
-        ``key``, ``index``, ``varied``, ``status`` (``ok``, ``diverged``, ``failed`` or
-        ``unstable`` from the physics, ``error`` for an exception), ``note`` (why it stopped,
-        or the error message), ``result`` (the case's numbers) and ``wall_s`` (s).
+        ``key``, ``index``, ``varied``, ``status`` (``ok``, ``diverged`` or ``unstable``
+        from the physics; ``unanswered`` when no model within reach meets the tolerance, a
+        run that fails during the selection included; ``error`` for an exception),
+        ``note`` (why it stopped, or the message), ``result`` (the case's numbers and their
+        accuracy columns) and ``wall_s`` (s).
     """
+    from compare.selection.records import SelectionError
+
     start = time.perf_counter()
     try:
         run = _frequency_result if case.kind == "frequencies" else _maneuver_result
         outcome = run(case)
+    except SelectionError as exc:  # no model within reach meets the tolerance: no answer
+        outcome = {"status": "unanswered", "result": {}, "note": str(exc)}
     except Exception as exc:  # noqa: BLE001 - a failed case is data, not a crash of the sweep
         last = traceback.extract_tb(exc.__traceback__)[-1]
         outcome = {"status": "error", "result": {},

@@ -38,12 +38,18 @@ PARAMETERS: dict[str, str] = {
 
 
 def case_defaults(kind: str) -> dict[str, float | int | None]:
-    """The case settings of ``kind`` when a sweep does not vary them (as ``flexsat simulate``)."""
+    """The case settings of ``kind`` when a sweep does not vary them (as ``flexsat simulate``
+    and ``flexsat frequencies``): ``modes``/``elements`` None, selected per case for the
+    tolerance (``atol_tip_m`` in m for maneuvers, ``rtol`` relative for frequencies)."""
+    from compare.scenes.case import DEFAULT_ATOL_TIP_M, DEFAULT_RTOL
+
     if kind == "torque":
-        return {"tau0": 300.0, "period": 15.0, "t_end": 40.0, "modes": 5}
+        return {"tau0": 300.0, "period": 15.0, "t_end": 40.0, "modes": None,
+                "atol_tip_m": DEFAULT_ATOL_TIP_M}
     if kind == "slew":
-        return {"wf": 1.0, "tf": 20.0, "t_end": 60.0, "modes": 5}
-    return {"omega": 0.0, "modes": 5, "elements": None}
+        return {"wf": 1.0, "tf": 20.0, "t_end": 60.0, "modes": None,
+                "atol_tip_m": DEFAULT_ATOL_TIP_M}
+    return {"omega": 0.0, "modes": None, "elements": None, "rtol": DEFAULT_RTOL}
 
 
 @dataclass(frozen=True)

@@ -24,6 +24,8 @@ from compare.sweeps.journal import JOURNAL_NAME, Journal, read_journal
 __all__ = ["SweepSpec", "SweepSummary", "plan", "run_sweep", "RESULTS_NAME", "SUMMARY_NAME"]
 
 RESULTS_NAME = "results.csv"
+NOT_MET_LISTED = 100
+"""Case indices listed in ``summary.json`` → ``not_met_cases`` (the count is always whole)."""
 SUMMARY_NAME = "summary.json"
 
 
@@ -40,6 +42,8 @@ class SweepSpec:
     full: bool = False
     count: int = 5
     settings: dict = field(default_factory=dict)
+    rtol: float | None = None
+    atol_tip_m: float | None = None
 
 
 @dataclass(frozen=True)
@@ -50,9 +54,57 @@ class SweepSummary:
     payload: dict
 
 
+def _tolerances(spec: SweepSpec) -> dict:
+    """``rtol`` / ``atol_tip_m`` of the spec, checked as the single-case commands check them."""
+    from compare.scenes.parse import RTOL_RANGE
+
+    if spec.kind == "frequencies":
+        if spec.atol_tip_m is not None:
+            raise ValueError("--atol-tip applies to maneuver sweeps (--kind torque or slew) "
+                             "only; frequency cases take --rtol")
+        if spec.rtol is None:
+            return {}
+        low, high = RTOL_RANGE
+        if isinstance(spec.rtol, bool) or not low <= spec.rtol <= high:
+            raise ValueError(f"--rtol must be in [{low:g}, {high:g}], got {spec.rtol!r}")
+        return {"rtol": float(spec.rtol)}
+    if spec.rtol is not None:
+        raise ValueError("--rtol applies to --kind frequencies only; maneuver cases take "
+                         "--atol-tip")
+    if spec.atol_tip_m is None:
+        return {}
+    # as ``flexsat simulate``: no finer than round-off, no coarser than the beam; a sweep
+    # over the length is held to its shortest beam
+    lengths = [v for p in spec.parameters if p.name == "length" for v in p.values if v > 0]
+    longest_allowed = min(lengths or [spec.scene.length])
+    if isinstance(spec.atol_tip_m, bool) or not 1e-12 <= spec.atol_tip_m <= longest_allowed:
+        raise ValueError(f"--atol-tip must be in [1e-12, {longest_allowed:g}] m, got "
+                         f"{spec.atol_tip_m!r}")
+    return {"atol_tip_m": float(spec.atol_tip_m)}
+
+
+def _check_sizes(spec: SweepSpec, settings: dict) -> None:
+    """An explicit model size must belong to the route that runs the cases."""
+    given = {p.name for p in spec.parameters} | {k for k in ("modes", "elements")
+                                                   if settings.get(k) is not None}
+    if spec.method == "fe" and "modes" in given:
+        raise ValueError("--param modes applies to --method amm only (the finite-element "
+                         "route takes elements)")
+    if spec.kind == "frequencies" and spec.method == "amm" and "elements" in given:
+        raise ValueError("--param elements applies to --method fe only (the assumed-mode "
+                         "route takes modes)")
+
+
 def plan(spec: SweepSpec) -> list[Case]:
-    """The cases of the grid, in grid order."""
-    settings = {**case_defaults(spec.kind), **spec.settings}
+    """The cases of the grid, in grid order.
+
+    Raises
+    ------
+    ValueError
+        A tolerance out of range or for the wrong kind, or a model size for the other route.
+    """
+    settings = {**case_defaults(spec.kind), **spec.settings, **_tolerances(spec)}
+    _check_sizes(spec, settings)
     return [make_case(i, spec.kind, spec.model, spec.method, spec.full, spec.count, spec.scene,
                       settings, point) for i, point in enumerate(grid(list(spec.parameters)))]
 
@@ -67,8 +119,10 @@ def _warm(spec: SweepSpec) -> None:
     from amm.maneuvers import TorqueSlew
     from amm.simulation import simulate
 
-    simulate(amm.PAPER_SATELLITE, TorqueSlew(1.0, 1.0), "foam", 1e-3, full=spec.full,
-             samples=2)
+    # the selection flies the simplified and the full model (the axial field's effect)
+    for full in {spec.full, True}:
+        simulate(amm.PAPER_SATELLITE, TorqueSlew(1.0, 1.0), "foam", 1e-3, full=full,
+                 samples=2)
 
 
 def _execute(pending: list[Case], backend: str, workers: int, scheduler: str | None):
@@ -162,8 +216,13 @@ def _summary(spec: SweepSpec, cases: list[Case], records: list[dict], ran: int, 
     statuses: dict[str, int] = {}
     for record in records:
         statuses[record["status"]] = statuses.get(record["status"], 0) + 1
-    errors = [{"case": r["index"], "varied": r["varied"], "error": r["note"]}
-              for r in records if r["status"] == "error"]
+    errors = [{"case": r["index"], "varied": r["varied"], "status": r["status"],
+               "error": r["note"]}
+              for r in records if r["status"] in ("error", "unanswered")]
+    # answers whose total estimated error exceeds their tolerance (an explicit model too
+    # small, or the simplified model leaving out an axial field that matters)
+    not_met = [r for r in records if r["result"].get("met") is False]
+    by_left_out = [r for r in not_met if _discretization_met(r["result"])]
     return {
         "kind": spec.kind, "model": spec.model, "method": spec.method, "full": spec.full,
         "count": spec.count if spec.kind == "frequencies" else None,
@@ -172,6 +231,8 @@ def _summary(spec: SweepSpec, cases: list[Case], records: list[dict], ran: int, 
         "settings": {k: v for k, v in (cases[0].settings if cases else {}).items()
                      if k not in {p.name for p in spec.parameters}},
         "cases": len(cases), "statuses": statuses,
+        "not_met": len(not_met), "not_met_by_left_out": len(by_left_out),
+        "not_met_cases": [r["index"] for r in not_met[:NOT_MET_LISTED]],
         "ran_now": ran, "skipped_finished": len(cases) - ran,
         "backend": backend, "workers": None if backend == "dask" else workers,
         "scheduler": scheduler,
@@ -179,3 +240,13 @@ def _summary(spec: SweepSpec, cases: list[Case], records: list[dict], ran: int, 
         "errors": errors,
         "files": {"table": RESULTS_NAME, "journal": JOURNAL_NAME},
     }
+
+
+def _discretization_met(result: dict) -> bool:
+    """Whether the discretization estimate alone is within the tolerance (so what is left
+    out, the axial field of the simplified model, is what misses it)."""
+    for key, value in result.items():
+        if key.startswith("estimated_error_"):
+            tolerance = result.get("tolerance_" + key.removeprefix("estimated_error_"))
+            return value is not None and tolerance is not None and value <= tolerance
+    return False
