@@ -15,6 +15,7 @@ from amm.simulation import simulate
 from compare.cli import main
 from compare.scenes.beam_scene import PAPER_SCENE, amm_satellite
 from compare.selection.maneuvers import integrator_rtol
+from compare.sweeps.backends import default_workers
 from compare.sweeps.cases import SAMPLES
 from compare.sweeps.grid import grid, parse_parameter
 from compare.sweeps.journal import JOURNAL_NAME
@@ -80,7 +81,8 @@ def test_frequency_sweep_equals_single_calls(tmp_path, capsys):
     assert main(["sweep", "--kind", "frequencies", "--model", "foam", "--param",
                  "omega=0:3:4", "--param", "tip_mass=0,5", "--count", "3", "--rtol", "1e-4",
                  "--full", "--out", str(out)]) == 0
-    assert "8 cases (8 ok); ran 8" in capsys.readouterr().out
+    assert "8 cases (8 ok); all 8 answers within their tolerance; ran 8" in \
+        capsys.readouterr().out
     rows = _rows(out)
     assert [float(r["omega"]) for r in rows[:2]] == [0.0, 0.0]
     for row in rows:
@@ -101,7 +103,10 @@ def test_frequency_sweep_equals_single_calls(tmp_path, capsys):
     summary = _summary(out)
     assert summary["cases"] == 8 and summary["statuses"] == {"ok": 8}
     assert summary["not_met"] == 0 and summary["settings"]["rtol"] == 1e-4
-    assert summary["backend"] == "serial" and summary["cases_per_s"] > 0
+    # a selected case costs tens of ms: the pool is the default for frequency cases too
+    parallel = default_workers() > 1
+    assert summary["backend"] == ("processes" if parallel else "serial")
+    assert summary["cases_per_s"] > 0
 
 
 def test_selected_frequencies_equal_flexsat_frequencies(tmp_path, capsys):
@@ -111,7 +116,7 @@ def test_selected_frequencies_equal_flexsat_frequencies(tmp_path, capsys):
     assert main(["sweep", "--kind", "frequencies", "--param", "omega=1.5", "--count", "3",
                  "--out", str(out)]) == 0
     report = capsys.readouterr().out
-    assert "1 not meeting their tolerance (met = False, 1 by the axial field" in report
+    assert "1 of 1 answers not meeting their tolerance (met = False, 1 by the axial" in report
     assert main(["frequencies", "--method", "amm", "--model", "foam", "--omega", "1.5",
                  "--count", "3", "--json"]) == 0
     single = json.loads(capsys.readouterr().out)
@@ -154,7 +159,7 @@ def test_stubby_fast_beam_at_five_modes_says_it_misses(tmp_path):
     assert selected["met"] == "True" and int(selected["model_modes"]) > 5
     assert float(selected["estimated_error_rel"]) <= 1e-4
     # the independent check: n = 5 is off from the selected model by what it said, within
-    # the lower-bound estimator's measured range (docs/guide/model-selection.md)
+    # the lower-bound estimator's measured range (docs/guide/accuracy.md)
     actual = max(abs(float(explicit[f"mode{k}_frequency_hz"])
                      / float(selected[f"mode{k}_frequency_hz"]) - 1) for k in (1, 2, 3))
     assert 0.8 * estimate <= actual <= 2.0 * estimate

@@ -55,12 +55,15 @@ def _sweep(args: argparse.Namespace) -> str:
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary["statuses"].items()))
     rate = summary["cases_per_s"]
     speed = f", {rate:.1f} cases/s" if rate else ""
-    accuracy = ""
+    accuracy, answered = "", summary["answered"]
     if summary["not_met"]:
         left_out = summary["not_met_by_left_out"]
         hint = (f", {left_out} by the axial field the simplified model leaves out: --full"
                 if left_out else "")
-        accuracy = f"{summary['not_met']} not meeting their tolerance (met = False{hint}); "
+        accuracy = (f"{summary['not_met']} of {answered} answers not meeting their tolerance "
+                    f"(met = False{hint}); ")
+    elif answered:
+        accuracy = f"all {answered} answers within their tolerance; "
     report = (f"{summary['cases']} cases ({statuses}); {accuracy}ran {summary['ran_now']}, "
               f"skipped {summary['skipped_finished']} finished, {summary['backend']} backend, "
               f"{summary['wall_s']:.2f} s{speed}; wrote {args.out}/results.csv and "

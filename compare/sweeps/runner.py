@@ -145,12 +145,12 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
         Output folder; created if missing (its parent must exist). Cases already in its
         journal are not run again.
     workers : int, optional
-        Worker processes; 1 runs in this process. Default: the processors available, but
-        one for assumed-mode frequency cases, which are cheaper than a pool's overhead.
+        Worker processes; 1 runs in this process. Default: the processors available.
     scheduler : str, optional
         Address of a Dask scheduler (``tcp://host:port``): run the cases there instead.
     retry_failed : bool
-        Run again the cases recorded with an error (default: keep their record).
+        Run again the cases recorded with status ``error`` (default: keep their record;
+        ``unanswered`` cases are kept: the same tolerance gives the same answer).
     progress : bool, optional
         Force the progress bar on or off (default: on a terminal only).
 
@@ -159,10 +159,10 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
     SweepSummary
     """
     if workers is None:
-        # measured (flexsat bench sweep): an assumed-mode frequency case takes well under a
-        # millisecond with its matrices reused, less than a pool's start-up and pickling
-        light = spec.kind == "frequencies" and spec.method == "amm"
-        workers = 1 if light else backends.default_workers()
+        # measured (flexsat bench sweep): with the model selection an assumed-mode frequency
+        # case takes tens of milliseconds, and two processes run 1.8x one (it used to be a
+        # sub-millisecond fixed solve, cheaper in this process than a pool's overhead)
+        workers = backends.default_workers()
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
     cases = plan(spec)
@@ -221,6 +221,7 @@ def _summary(spec: SweepSpec, cases: list[Case], records: list[dict], ran: int, 
               for r in records if r["status"] in ("error", "unanswered")]
     # answers whose total estimated error exceeds their tolerance (an explicit model too
     # small, or the simplified model leaving out an axial field that matters)
+    answered = sum(1 for r in records if r["result"].get("met") is not None)
     not_met = [r for r in records if r["result"].get("met") is False]
     by_left_out = [r for r in not_met if _discretization_met(r["result"])]
     return {
@@ -231,7 +232,8 @@ def _summary(spec: SweepSpec, cases: list[Case], records: list[dict], ran: int, 
         "settings": {k: v for k, v in (cases[0].settings if cases else {}).items()
                      if k not in {p.name for p in spec.parameters}},
         "cases": len(cases), "statuses": statuses,
-        "not_met": len(not_met), "not_met_by_left_out": len(by_left_out),
+        "answered": answered, "not_met": len(not_met),
+        "not_met_by_left_out": len(by_left_out),
         "not_met_cases": [r["index"] for r in not_met[:NOT_MET_LISTED]],
         "ran_now": ran, "skipped_finished": len(cases) - ran,
         "backend": backend, "workers": None if backend == "dask" else workers,
