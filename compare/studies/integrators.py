@@ -119,7 +119,7 @@ REPORT_FAMILIES = (
     Family("DOP853, simplified n = 5", 5, False, "compiled", (1e-6, 1e-8, 1e-10)),
     Family("exponential, simplified n = 5", 5, False, "exponential", (1e-7, 1e-8, 1e-9, 1e-10)),
     Family("exponential, simplified n = 40", 40, False, "exponential", (1e-7, 1e-8, 1e-9)),
-    Family("exponential, full n = 5", 5, True, "exponential", (1e-7, 1e-8)),
+    Family("exponential, full n = 5", 5, True, "exponential", (1e-8, 1e-9)),
 )
 """The report's share of the study: what it costs is the DOP853 references (n = 40: ~1 s)."""
 
