@@ -35,7 +35,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, hub_motion, rhs
+from .kernels import SYSTEM_TYPES, hub_motion, jit, rhs
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -48,6 +48,15 @@ _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.bool
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
     nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
 _SERIES_BELOW = 0.5
+
+
+def _lean(signature):
+    """Compiled helper of the integrator: no CPython wrapper, no reference counting (none of
+    them allocates or keeps an array; counting the array arguments of each call cost ~190 ns
+    per load of the full model, measured 450 → 260 ns), float division as numpy's."""
+    return jit(signature, refcounts=False, wrapper=False)
+
+
 DAMP_ABOVE = 1.0
 """A damped mode's free oscillation is damped only in steps with ωh ≥ 1, where the step does not
 resolve it; below, it is integrated exactly."""
@@ -193,10 +202,11 @@ def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
                       damping=damping if damped_block is not None else None)
 
 
-@nb.njit(nb.void(_F, _VEC), cache=True, no_cpython_wrapper=True)
-def _coefficients(s, c):
+@_lean(nb.void(_F, _F, _F, _VEC))
+def _coefficients(s, cos_s, sin_s, c):
     """c[m] = Σ_p (−s²)^p / (2p + m)!, m = 0…5: φ_j(τL) = c_j I + c_{j+1} τL for L the
-    oscillator block [[0, 1], [−ω², 0]] and s = ωτ."""
+    oscillator block [[0, 1], [−ω², 0]] and s = ωτ; ``cos_s``, ``sin_s`` = cos s, sin s
+    (computed by the caller, who derives them for several τ from one pair)."""
     if s < _SERIES_BELOW:
         # s² < 1/4: eight terms reach round-off (the ninth is < 0.25⁸/16! ~ 7e-19)
         x = -s * s
@@ -207,13 +217,13 @@ def _coefficients(s, c):
             c[m] = acc / _FACTORIAL[m]
         return
     s2 = s * s
-    c[0] = np.cos(s)
-    c[1] = np.sin(s) / s
+    c[0] = cos_s
+    c[1] = sin_s / s
     for m in range(4):
         c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
 
 
-@nb.njit(nb.void(_F, _F, _VEC), cache=True, no_cpython_wrapper=True)
+@_lean(nb.void(_F, _F, _VEC))
 def _damp(s, rho, c):
     """Scale the free oscillation in the coefficients of :func:`_coefficients` by ρ
     (c0 = cos s and c1 = sin s / s times ρ, the recursion c_(m+2) = (1/m! − c_m)/s² kept):
@@ -237,24 +247,25 @@ def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
 
 @nb.njit(nb.void(_F, _F, _VEC), cache=True)
 def _call_coefficients(s, rho, c):
-    _coefficients(s, c)
+    _coefficients(s, np.cos(s), np.sin(s), c)
     if rho != 1.0:
         _damp(s, rho, c)
 
 
-@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
-def _step_coefficients(h, theta, omega, phi, prop, c, damping):
+@_lean(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC, _MAT))
+def _step_coefficients(h, theta, omega, phi, prop, c, damping, trig):
     """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
     position coefficient, row 2j+1 the velocity one, for j = 0, 1, … (up to 3) the operators
     θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh); ``c`` is
-    scratch of six. A mode with ``damping`` ζ > 0 in a step with ωh ≥ 1 has its free
-    oscillation damped by ρ = exp(−ζωθh) (:func:`_damped_coefficients`; θ ≥ ½ here)."""
+    scratch of six; ``trig`` = (cos ωθh, sin ωθh, ρ) per mode. A mode with ``damping``
+    ζ > 0 in a step with ωh ≥ 1 has its free oscillation damped by ρ = exp(−ζωθh)
+    (:func:`_damp`; θ ≥ ½ there)."""
     tau = theta * h
     for k in range(omega.size):
         s = omega[k] * tau
-        _coefficients(s, c)
+        _coefficients(s, trig[0, k], trig[1, k], c)
         if damping[k] > 0.0 and omega[k] * h >= DAMP_ABOVE:
-            _damp(s, np.exp(-damping[k] * s), c)
+            _damp(s, trig[2, k], c)
         power = theta
         for j in range(phi.shape[0] // 2):
             phi[2 * j, k] = power * tau * c[j + 2]
@@ -265,21 +276,52 @@ def _step_coefficients(h, theta, omega, phi, prop, c, damping):
         prop[2, k] = omega[k] * omega[k] * tau * c[1]
 
 
-@nb.njit(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC), cache=True,
-         no_cpython_wrapper=True)
+@_lean(nb.void(_F, _F, _VEC, _VEC, _MAT))
+def _angles(h, theta, omega, damping, trig):
+    """trig = (cos ωθh, sin ωθh, exp(−ζωθh)) per mode."""
+    for k in range(omega.size):
+        s = omega[k] * theta * h
+        trig[0, k] = np.cos(s)
+        trig[1, k] = np.sin(s)
+        trig[2, k] = np.exp(-damping[k] * s)
+
+
+@_lean(nb.void(_MAT, nb.float64[:, :, ::1]))
+def _multiples(quarter, trig):
+    """From the angles of a quarter step, those of ½, 1 and ¾ of it (trig[0], [1], [2]) by
+    the double- and sum-angle formulas: one cos/sin/exp per mode and step instead of three
+    (measured ~40 ns each; the step's φ-functions of 41 modes were a third of its cost)."""
+    for k in range(quarter.shape[1]):
+        cq, sq, rq = quarter[0, k], quarter[1, k], quarter[2, k]
+        ch = 1.0 - 2.0 * sq * sq
+        sh = 2.0 * sq * cq
+        trig[0, 0, k], trig[0, 1, k], trig[0, 2, k] = ch, sh, rq * rq
+        trig[1, 0, k] = 1.0 - 2.0 * sh * sh
+        trig[1, 1, k] = 2.0 * sh * ch
+        trig[1, 2, k] = rq * rq * rq * rq
+        trig[2, 0, k] = ch * cq - sh * sq
+        trig[2, 1, k] = sh * cq + ch * sq
+        trig[2, 2, k] = rq * rq * rq
+
+
+@_lean(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC))
 def _spin_product(spin, modal, row, w):
     """w = S̃ξ and (ξ·w, ξ̇·w) for modal[row] = (ξ, ξ̇). Compiled on its own, where LLVM
     vectorizes the product (inlined into the integrator it ran ~3× slower at n = 40)."""
     m = w.size
+    for i in range(m):
+        w[i] = 0.0
+    # S̃ is symmetric: column j is row j, so w accumulates rows (no dependent sum, which
+    # LLVM cannot vectorize without reassociating)
+    for j in range(m):
+        x = modal[row, j]
+        for i in range(m):
+            w[i] += spin[j, i] * x
     s = 0.0
     c = 0.0
     for i in range(m):
-        acc = 0.0
-        for j in range(m):
-            acc += spin[i, j] * modal[row, j]
-        w[i] = acc
-        s += modal[row, i] * acc
-        c += modal[row, m + i] * acc
+        s += modal[row, i] * w[i]
+        c += modal[row, m + i] * w[i]
     return s, c
 
 
@@ -314,8 +356,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
 
-@nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
-         no_cpython_wrapper=True)
+@_lean(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I))
 def _to_physical(modal, row, psi, positions, velocities, out, out_row):
     """out[out_row] = the physical state of modal[row] (x = Ψξ, ẋ = Ψξ̇)."""
     m = psi.shape[0]
@@ -329,19 +370,17 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
         out[out_row, velocities[i]] = v
 
 
-@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
-                 _MAT, _VEC, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
+@_lean(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
+               _MAT, _MAT, _MAT, _VEC))
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
                   positions, velocities, work, physical, derivative, accel):
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
     N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
     m = mu.size
-    state = physical.reshape((1, physical.size))
-    _to_physical(modal, row, psi, positions, velocities, state, 0)
-    out = derivative.reshape((1, derivative.size))
-    rhs(t, state, 0, out, 0, ints, reals, ops, vecs, work)
+    _to_physical(modal, row, psi, positions, velocities, physical, 0)
+    rhs(t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
     for i in range(m):
-        accel[i] = derivative[velocities[i]]
+        accel[i] = derivative[0, velocities[i]]
     for i in range(m):
         acc = mu[i] * modal[row, i]
         for j in range(m):
@@ -371,9 +410,10 @@ _STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
 _CHECK = 0.75
 
 
-@nb.njit(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
-                 nb.float64[:, :, ::1], _MAT, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
-def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping):
+@_lean(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
+               nb.float64[:, :, ::1], _MAT, _VEC, _VEC, _MAT, nb.float64[:, :, ::1]))
+def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping, quarter,
+             trig):
     """The step's coefficients per mode: ``table[s, j, 0|1]`` the position and velocity
     weights of load j in stage s + 2 (s = 4: the result; s = 5: the dense state at ¾ of the
     step, where N is checked), ``prop[0|1|2]`` E(½h), E(h), E(¾h), and ``defect`` the weights
@@ -385,9 +425,11 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping)
     a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;
     b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3.
     """
-    _step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping)
-    _step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping)
-    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping)
+    _angles(h, 0.25, omega, damping, quarter)
+    _multiples(quarter, trig)
+    _step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
+    _step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
+    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
     table[:] = 0.0
     for r in range(2):
         for k in range(omega.size):
@@ -438,8 +480,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     n = y0.size
     omega = np.sqrt(mu)
     work = np.zeros((WORK_ROWS, ints[5]))
-    physical = np.zeros(n)
-    derivative = np.zeros(n)
+    physical = np.zeros((1, n))
+    derivative = np.zeros((1, n))
     accel = np.zeros(m)
     # rows: 0 accepted state, 1 stage, 2 new state
     modal = np.zeros((3, 2 * m))
@@ -463,6 +505,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     dense_prop = np.zeros((3, m))
     scratch = np.zeros(6)
     undamped = np.zeros(m)
+    quarter = np.zeros((3, m))
+    trig = np.zeros((3, 3, m))
+    dense_trig = np.zeros((3, m))
     h_coefficients = -1.0
     y_out = np.zeros((t_out.size, n))
     y_new = np.zeros((1, n))
@@ -509,7 +554,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 h = t_end - t
             if h != h_coefficients:
                 # a step of the same size (fixed steps, the cap) reuses them
-                _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping)
+                _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
+                         quarter, trig)
                 h_coefficients = h
         row = 0
         t_load = t0
@@ -590,7 +636,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while out_i < t_out.size and t_out[out_i] <= t_new:
             # the same quadrature over [t, t + θh]: third order, the step's result at θ = 1
             theta = (t_out[out_i] - t) / h
-            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped)
+            _angles(h, theta, omega, undamped, dense_trig)
+            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped,
+                               dense_trig)
             for k in range(m):
                 a = modal[0, k]
                 b = modal[0, m + k]
