@@ -41,7 +41,7 @@ def cantilever_roots(count: int) -> np.ndarray:
     """First ``count`` roots ``β_k`` of ``cos β cosh β = −1`` (dimensionless, ``β_k = κ_k L``).
 
     Solved in the overflow-free form ``f(β) = cos β + sech β = 0`` by Newton's method from
-    the asymptote ``(2k − 1)π/2``; for ``k >= 8`` the asymptote and the root agree to machine
+    the asymptote ``(2k − 1)π/2``; for ``k >= 12`` the asymptote and the root agree to machine
     precision (``sech β < 1e-16``).
 
     Parameters
@@ -64,7 +64,8 @@ def cantilever_roots(count: int) -> np.ndarray:
     for index in range(count):
         beta = (2 * index + 1) * math.pi / 2
         for _ in range(50):
-            sech = 1.0 / math.cosh(beta)
+            # sech β = 2e^{−β}/(1 + e^{−2β}): 1/cosh β overflows past β ≈ 710 (n ≈ 226)
+            sech = 2.0 * math.exp(-beta) / (1.0 + math.exp(-2.0 * beta))
             step = (math.cos(beta) + sech) / (-math.sin(beta) - sech * math.tanh(beta))
             beta -= step
             if abs(step) <= 4 * np.finfo(float).eps * beta:

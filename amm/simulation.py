@@ -347,7 +347,8 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
                                 method=method, rtol=float(rtol))
     method = prepared.method
     t_end = float(t_end_s)
-    estimate = int(np.ceil(t_end / prepared.max_step_s))
+    # (bounded: a t_end near the float range over a small cap overflows to inf)
+    estimate = int(min(np.ceil(t_end / prepared.max_step_s), 1e18))
     if fixed_step_s is None and estimate > max_steps:
         reason = ("five periods of the lowest axial mode" if prepared.split is not None
                   else "the fastest mode's stability")

@@ -46,6 +46,18 @@ def test_roots_match_bracketed_roots_to_machine_precision():
     assert np.allclose(cantilever_roots(N_LARGE), independent_roots(N_LARGE), rtol=4e-16, atol=0)
 
 
+def test_roots_stay_finite_past_the_cosh_overflow():
+    # β_k ≈ (2k − 1)π/2 passes 710 (where cosh overflows) at k = 227; the selector checks
+    # n = 200 against n' = 250. From k = 12 on (sech β < 1e-16) the root is the asymptote to
+    # round-off.
+    roots = cantilever_roots(300)
+    asymptote = (2 * np.arange(1, 301) - 1) * math.pi / 2
+    assert np.all(np.isfinite(roots))
+    assert np.allclose(roots[11:], asymptote[11:], rtol=4e-16, atol=0)
+    tip = cantilever_modes([10.0], 10.0, 300)[0]
+    assert np.allclose(np.abs(tip), 2.0, rtol=0, atol=1e-12)
+
+
 def test_roots_match_the_classic_table():
     # docs/theory/model.md §1 quotes βL to 4 decimals, then (2k − 1)π/2; half a unit in the
     # 4th decimal.

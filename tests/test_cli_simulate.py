@@ -74,6 +74,15 @@ def test_huge_run_is_refused_up_front_naming_t_end(capsys):
     assert "--t-end" in err and "--max-steps" in err and err.count("\n") == 1
 
 
+def test_t_end_near_the_float_range_is_refused_not_crashed(capsys):
+    # 1e308 s over the full model's 0.039 s step limit overflows to inf steps: still refused
+    # with the one-line message, not a numerical failure
+    assert main(["simulate", "torque", "--model", "foam", "--full", "--t-end", "1e308",
+                 "--json"]) == 2
+    err = capsys.readouterr().err
+    assert "--t-end" in err and "--max-steps" in err and err.count("\n") == 1
+
+
 def test_run_that_uses_up_its_budget_exits_1_without_output(tmp_path, capsys):
     # n = 5: estimated >= 899 steps (stability cap), the error control needs ~2600: budget
     # 1000 (the modes are fixed: the selector's choice for 1e-6 m would be refused up front)
