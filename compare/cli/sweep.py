@@ -63,7 +63,8 @@ def _sweep(args: argparse.Namespace) -> str:
         accuracy = (f"{summary['not_met']} of {answered} answers not meeting their tolerance "
                     f"(met = False{hint}); ")
     elif answered:
-        accuracy = f"all {answered} answers within their tolerance; "
+        accuracy = (f"all {answered} answers within their tolerance; " if answered > 1
+                    else "the answer within its tolerance; ")
     report = (f"{summary['cases']} cases ({statuses}); {accuracy}ran {summary['ran_now']}, "
               f"skipped {summary['skipped_finished']} finished, {summary['backend']} backend, "
               f"{summary['wall_s']:.2f} s{speed}; wrote {args.out}/results.csv and "
