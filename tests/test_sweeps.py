@@ -280,6 +280,18 @@ def test_cli_refuses_bad_tolerances(argv, message, tmp_path, capsys):
     assert message in err and err.count("\n") == 1 and not out.exists()
 
 
+def test_a_non_finite_result_is_an_error_record_not_a_crash(tmp_path, monkeypatch):
+    """The journal and the table take no inf or NaN: such a case is recorded as an error."""
+    from compare.sweeps import cases
+
+    monkeypatch.setattr(cases, "_frequency_result", lambda case: {
+        "status": "ok", "note": None, "result": {"estimated_error_rel": math.inf}})
+    spec = SweepSpec("frequencies", (parse_parameter("omega=1", "frequencies"),), PAPER_SCENE)
+    summary = run_sweep(spec, tmp_path / "n", workers=1, progress=False).payload
+    assert summary["statuses"] == {"error": 1}
+    assert "non-finite result in estimated_error_rel" in _rows(tmp_path / "n")[0]["note"]
+
+
 def test_dask_cluster_runs_the_same_cases(tmp_path):
     distributed = pytest.importorskip("distributed")
     spec = SweepSpec("frequencies", (parse_parameter("omega=0:2:3", "frequencies"),),

@@ -244,6 +244,13 @@ def run_case(case: Case) -> dict:
         last = traceback.extract_tb(exc.__traceback__)[-1]
         outcome = {"status": "error", "result": {},
                    "note": f"{type(exc).__name__}: {exc} ({last.filename}:{last.lineno})"}
+    try:  # the journal and the table take finite numbers only: check here, per case
+        json.dumps(outcome, allow_nan=False)
+    except ValueError:
+        bad = sorted(k for k, v in outcome["result"].items()
+                     if isinstance(v, float) and not math.isfinite(v))
+        outcome = {"status": "error", "result": {},
+                   "note": f"non-finite result in {', '.join(bad) or 'the record'}: not written"}
     return {"key": case.key, "index": case.index, "varied": case.varied,
             **outcome, "wall_s": time.perf_counter() - start}
 

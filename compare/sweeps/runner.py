@@ -111,6 +111,9 @@ def plan(spec: SweepSpec) -> list[Case]:
 
 def _warm(spec: SweepSpec) -> None:
     """Load the route once here, before any worker is forked from us (they inherit it)."""
+    import compare.selection.maneuvers
+    import compare.selection.spectral  # noqa: F401 - the selection every case goes through
+
     if spec.kind == "frequencies":
         if spec.method == "fe":
             import compare.routes.fe_payloads  # noqa: F401 - scikit-fem and scipy, once
