@@ -41,10 +41,14 @@ def frequencies_payload(scene: Scene, method: str, plane: str | None, model: str
                                                   full=answer.model.full)
     else:
         from compare.routes import amm_payloads
+        from compare.selection.assembly import modal_matrices
 
+        satellite = amm_satellite(scene, plane, hub=hub)
+        # the selector's axial check often assembled this very basis already
         payload = amm_payloads.frequencies_payload(
-            amm_satellite(scene, plane, hub=hub), model, omega_rad_s, count,
-            modes=answer.model.size, hub=hub, full=answer.model.full)
+            satellite, model, omega_rad_s, count, modes=answer.model.size, hub=hub,
+            full=answer.model.full,
+            matrices=modal_matrices(satellite, answer.model.size, answer.model.full))
     return payload | accuracy_fields(answer)
 
 

@@ -66,9 +66,11 @@ def amm_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, count: 
     ``richer`` (None when not asked); one assembly serves both.
     """
     import amm
+    from compare.selection.assembly import modal_matrices
 
     satellite = amm_satellite(scene, plane, hub=hub)
-    matrices = amm.modal_matrices(satellite, max(n, richer or n), axial=full)
+    # the same structure's assemblies recur over a ladder, the axial check and a sweep
+    matrices = modal_matrices(satellite, max(n, richer or n), full)
     small = matrices.truncated(n) if richer else matrices
     results = [amm.frequencies_from_matrices(small, w, model, hub=hub, full=full)
                for w in speeds]

@@ -199,25 +199,12 @@ def _frequency_result(case: Case) -> dict:
             "result": result}
 
 
-@functools.lru_cache(maxsize=16)
-def _matrices(satellite, modes: int, axial: bool):
-    """Modal matrices, kept while a process runs cases of the same structure.
-
-    A sweep over the spin (or the model) reuses them: assembling is ~80 % of an
-    assumed-mode frequency case. The key is the frozen satellite, so any other field value
-    is a new entry.
-    """
-    from amm import modal_matrices
-
-    return modal_matrices(satellite, modes, axial=axial)
-
-
 def _cached_matrices(satellite, modes: int, axial: bool):
-    try:
-        hash(satellite)
-    except TypeError:  # a structure holding arrays: assemble each time
-        return _matrices.__wrapped__(satellite, modes, axial)
-    return _matrices(satellite, modes, axial)
+    """Modal matrices, kept while a process runs cases of the same structure (shared with
+    the selector, which assembled most of them already)."""
+    from compare.selection.assembly import modal_matrices
+
+    return modal_matrices(satellite, modes, axial)
 
 
 def run_case(case: Case) -> dict:
