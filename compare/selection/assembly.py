@@ -20,7 +20,7 @@ from typing import TYPE_CHECKING
 if TYPE_CHECKING:
     import amm
 
-__all__ = ["modal_matrices", "CACHED_ASSEMBLIES"]
+__all__ = ["modal_matrices", "forget_assemblies", "CACHED_ASSEMBLIES"]
 
 CACHED_ASSEMBLIES = 48
 """Entries kept. One selected case needs up to ~9 (five rungs at 2n, the axial measurement
@@ -57,3 +57,9 @@ def modal_matrices(satellite: amm.Satellite, modes: int, axial: bool) -> amm.Mod
     except TypeError:  # a structure holding arrays: assemble each time
         return _assembled.__wrapped__(satellite, modes, axial)
     return _assembled(satellite, int(modes), bool(axial))
+
+
+def forget_assemblies() -> None:
+    """Drop every kept assembly: the next selection pays its assemblies again, as a single
+    command in a fresh process does (the validation times selections this way)."""
+    _assembled.cache_clear()

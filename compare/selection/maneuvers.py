@@ -52,6 +52,16 @@ def _fly(satellite, maneuver, model, t_end, n, full, rtol, max_steps=None):
                     atol=1e-2 * rtol, samples=SAMPLES, **budget)
 
 
+def _first_rung(start_modes: int | None) -> int:
+    """Index of the ladder rung a climb starts from: the largest rung <= ``start_modes``."""
+    if start_modes is None:
+        return 0
+    if isinstance(start_modes, bool) or not isinstance(start_modes, (int, np.integer)) \
+            or start_modes < 1:
+        raise ValueError(f"start_modes must be an integer >= 1, got {start_modes!r}")
+    return max(i for i, n in enumerate(_LADDER) if n <= max(start_modes, _LADDER[0]))
+
+
 def _difference(a, b) -> float:
     if a.status != "ok" or b.status != "ok":
         if a.status == b.status == "diverged":
@@ -63,7 +73,8 @@ def _difference(a, b) -> float:
 def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip_m: float,
                     *, modes: int | None = None, full: bool | None = None,
                     kind: str = "spin-up", measure_axial: bool = True,
-                    max_steps: int | None = None) -> Answer:
+                    max_steps: int | None = None,
+                    start_modes: int | None = None) -> Answer:
     """Fly ``maneuver`` with the fewest modes whose tip deflection is within ``atol_tip_m``.
 
     Parameters
@@ -84,6 +95,12 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         With ``full=False``: still measure the axial field's effect (n = 2) and report it.
     max_steps : int, optional
         Step budget of each run (amm's default when None).
+    start_modes : int, optional
+        Where the ladder starts (a sweep passes the n of the case before; default its
+        bottom, n = 2). From a rung that meets the tolerance the ladder steps down while
+        the rung below meets it too, from one that does not it climbs, so the answer is the
+        fewest n meeting the tolerance whenever the estimates fall with n along the ladder,
+        as they do in the validation (docs/guide/sweeps.md); only the cost changes.
 
     Returns
     -------
@@ -99,6 +116,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         When a run would need more steps than its budget (refused before it starts).
     """
     start = time.perf_counter()
+    first = _first_rung(start_modes)
     satellite = amm_satellite(scene, "in", hub=maneuver.hub)
     rtol = integrator_rtol(atol_tip_m, scene.length)
     runs: dict[tuple[int, bool], object] = {}
@@ -142,17 +160,38 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
     elif not scene.axial_known:
         left_out.append(LeftOut("axial field (full model)", None,
                                 "the scene gives no axial stiffness: inextensible beam"))
-    ladder = (modes,) if modes is not None else _LADDER
-    chosen = None
-    for n in ladder:
+
+    def rung(n: int) -> tuple[bool, float, bool]:
         estimate = _difference(fly(n, use_full), fly(richer_modes(n), use_full))
         diverged = runs[n, use_full].status == "diverged"
         tolerance = (DIVERGENCE_TIME_RTOL * runs[n, use_full].t_stop_s if diverged
                      else SAFETY * atol_tip_m)
-        if modes is not None or estimate <= tolerance:
-            chosen = (n, estimate, diverged)
-            break
+        return estimate <= tolerance, estimate, diverged
+
+    chosen = None
+    if modes is not None:
+        _, estimate, diverged = rung(modes)
+        chosen = (modes, estimate, diverged)
+    else:
+        i = first
+        meets, estimate, diverged = rung(_LADDER[i])
+        if meets:
+            chosen = (_LADDER[i], estimate, diverged)
+            # started above the bottom: step down while the rung below meets it too
+            while i > 0:
+                meets, estimate, diverged = rung(_LADDER[i - 1])
+                if not meets:
+                    break
+                i -= 1
+                chosen = (_LADDER[i], estimate, diverged)
+        else:
+            for n in _LADDER[i + 1:]:
+                meets, estimate, diverged = rung(n)
+                if meets:
+                    chosen = (n, estimate, diverged)
+                    break
     if chosen is None:
+        n = _LADDER[-1]
         raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
                              f"{estimate:.1e} m from n = {richer_modes(n)}, above atol_tip_m "
                              f"{atol_tip_m:g}")

@@ -170,6 +170,7 @@ def _spectral_rows(case: SpectralCase, tolerances) -> list[ValidationRow]:
     import amm
     import fem_beam
     from compare.scenes.beam_scene import fe_beam
+    from compare.selection.assembly import forget_assemblies
     from compare.selection.spectral import relative_gap, select_spectrum
 
     scene = case.scene()
@@ -194,6 +195,8 @@ def _spectral_rows(case: SpectralCase, tolerances) -> list[ValidationRow]:
     rows = []
     for tol in tolerances:
         try:
+            # each tolerance timed as a single command pays it: from cold assemblies
+            forget_assemblies()
             answer, spent = _timed(lambda t=tol: select_spectrum(
                 scene, case.plane, "prescribed", case.model, [omega], case.count, t))
         except SelectionError as exc:

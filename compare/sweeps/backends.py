@@ -42,9 +42,13 @@ def chunks(cases: list[Case], workers: int, most: int = 16) -> list[list[Case]]:
 
 
 def run_serial(cases: list[Case]) -> Iterator[list[dict]]:
-    """One case after the other in this process."""
+    """One case after the other in this process, each maneuver's ladder starting at the n
+    of the case before (as :func:`compare.sweeps.cases.run_cases`)."""
+    start_modes = None
     for case in cases:
-        yield [run_case(case)]
+        record = run_case(case, start_modes)
+        start_modes = record["result"].get("model_modes", start_modes)
+        yield [record]
 
 
 def _one_blas_thread() -> None:

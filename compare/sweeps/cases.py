@@ -123,7 +123,7 @@ def _accuracy(answer) -> tuple[dict, list[str]]:
     return columns, notes
 
 
-def _maneuver_result(case: Case) -> dict:
+def _maneuver_result(case: Case, start_modes: int | None = None) -> dict:
     from amm.maneuvers import SpinUp, TorqueSlew
     from compare.scenes.beam_scene import amm_satellite
     from compare.selection.maneuvers import select_maneuver
@@ -137,7 +137,7 @@ def _maneuver_result(case: Case) -> dict:
     # the trajectory reported is the one the estimate was made on (the selector's run at the
     # chosen n, integrator tolerance tied to the tip tolerance)
     answer = select_maneuver(case.scene, maneuver, case.model, s["t_end"], s["atol_tip_m"],
-                             modes=s["modes"], full=case.full, kind=kind)
+                             modes=s["modes"], full=case.full, kind=kind, start_modes=start_modes)
     summary = answer.value["summary"]
     keep = ("peak_tip_deflection_m", "residual_tip_amplitude_m", "peak_omega_rad_s",
             "final_omega_rad_s", "energy_drift_rel", "steps", "diverged_at_s")
@@ -207,8 +207,12 @@ def _cached_matrices(satellite, modes: int, axial: bool):
     return modal_matrices(satellite, modes, axial)
 
 
-def run_case(case: Case) -> dict:
+def run_case(case: Case, start_modes: int | None = None) -> dict:
     """Run one case; never raises for the case's own failure, which is recorded instead.
+
+    ``start_modes`` (maneuvers) is where the selector's ladder starts: the n of a neighbouring
+    case, which only saves the runs below it (:func:`compare.selection.maneuvers.
+    select_maneuver`).
 
     Returns
     -------
@@ -223,8 +227,10 @@ def run_case(case: Case) -> dict:
 
     start = time.perf_counter()
     try:
-        run = _frequency_result if case.kind == "frequencies" else _maneuver_result
-        outcome = run(case)
+        if case.kind == "frequencies":
+            outcome = _frequency_result(case)
+        else:
+            outcome = _maneuver_result(case, start_modes)
     except SelectionError as exc:  # no model within reach meets the tolerance: no answer
         outcome = {"status": "unanswered", "result": {}, "note": str(exc)}
     except Exception as exc:  # noqa: BLE001 - a failed case is data, not a crash of the sweep
@@ -243,5 +249,14 @@ def run_case(case: Case) -> dict:
 
 
 def run_cases(cases: list[Case]) -> list[dict]:
-    """:func:`run_case` on each (one task of a pool or a cluster)."""
-    return [run_case(case) for case in cases]
+    """:func:`run_case` on each (one task of a pool or a cluster).
+
+    A task holds neighbouring grid points, so each maneuver's ladder starts at the n the
+    case before chose: the runs below it, which the answer does not need, are not flown.
+    """
+    records, start_modes = [], None
+    for case in cases:
+        record = run_case(case, start_modes)
+        records.append(record)
+        start_modes = record["result"].get("model_modes", start_modes)
+    return records
