@@ -163,8 +163,9 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
     """
     if workers is None:
         # measured (flexsat bench sweep): with the model selection an assumed-mode frequency
-        # case takes tens of milliseconds, and two processes run 1.8x one (it used to be a
-        # sub-millisecond fixed solve, cheaper in this process than a pool's overhead)
+        # case takes ~7 ms with the assemblies kept, and two processes run 1.6-1.8x one on
+        # 100-400 cases (it used to be a sub-millisecond fixed solve, cheaper in this process
+        # than a pool's overhead)
         workers = backends.default_workers()
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
