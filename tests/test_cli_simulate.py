@@ -23,6 +23,30 @@ def test_torque_json_summary(capsys):
     assert out["residual_tip_amplitude_m"] <= out["peak_tip_deflection_m"]
 
 
+@pytest.mark.parametrize("extra,low,high", [
+    # the default integrator against the selector's far tighter run: measured 3.4e-9 m
+    ([], 1e-11, 1e-7),
+    # the residual method holds modes above 150 rad/s quasi-static: measured 1.1e-4 m, the
+    # error its own guide table gives for this cutoff
+    (["--integrator", "residual", "--modes", "8"], 1e-5, 1e-3)])
+def test_the_printed_runs_integrator_error_is_in_the_budget(capsys, extra, low, high):
+    assert main(["simulate", "torque", "--model", "foam", "--json", *extra]) == 0
+    out = json.loads(capsys.readouterr().out)
+    share = out["error_budget"]["integrator"]
+    assert low < share < high
+    assert out["total_estimated_error"] == pytest.approx(
+        sum(v for v in out["error_budget"].values() if v is not None), rel=1e-12)
+
+
+def test_an_unmeasurable_integrator_share_is_said(capsys):
+    # 777 samples share 9 times with the selector's 1001: not enough for a maximum
+    assert main(["simulate", "torque", "--model", "foam", "--samples", "777", "--t-end", "20",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["error_budget"]["integrator"] is None
+    assert any("not measured" in w for w in out["warnings"])
+
+
 def test_diverged_slew_reports_when_and_why(capsys):
     assert main(["simulate", "slew", "--model", "tlam", "--wf", "2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)

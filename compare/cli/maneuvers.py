@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 from compare.cli.common import (
     MAX_MODES,
@@ -97,6 +98,9 @@ def _simulate(args: argparse.Namespace) -> str:
         return trajectory
 
     trajectory = fly(args.model)
+    share, share_warning = maneuver_runs.integrator_share(selected.value, selected.units,
+                                                          trajectory)
+    selected = dataclasses.replace(selected, budget={**selected.budget, "integrator": share})
     wanted = [p for p in (args.csv, args.plot) if p]
     with atomic_paths(wanted) as staged:  # every file appears, or none
         paths = dict(zip(wanted, staged, strict=True))
@@ -108,6 +112,8 @@ def _simulate(args: argparse.Namespace) -> str:
             maneuver_runs.write_response_plot(paths[args.plot], pair, title)
     summary = trajectory.summary() | commands.accuracy_fields(selected)
     summary["warnings"] = maneuver_runs.deflection_warnings(trajectory, satellite.length)
+    if share_warning:
+        summary["warnings"].append(share_warning)
     if args.json:
         return to_json(summary)
     lines = [f"{args.model.upper()} {title}, {t_end:g} s, {modes} modes "

@@ -33,6 +33,48 @@ def deflection_warnings(trajectory: Trajectory, length_m: float) -> list[str]:
             "take the response as qualitative"]
 
 
+COMMON_SAMPLES = 100
+"""Sample times a printed run must share with the selector's for its integrator error to be
+measured (a maximum over fewer would miss the peaks)."""
+
+
+def integrator_share(selected: dict, units: str,
+                     trajectory: Trajectory) -> tuple[float | None, str | None]:
+    """What the printed run's integrator adds to the selector's error estimate.
+
+    The printed run is flown again with the integrator asked for and its default tolerances;
+    the selector's run of the same model (``selected``: its ``value``, integrator tolerance
+    tied to the tip tolerance) is far tighter, so their difference is the printed run's
+    integrator error: the tip (m) at their common sample times, or the divergence time (s)
+    when the estimate is on a divergence (``units``).
+
+    Returns
+    -------
+    share : float or None
+        The difference; None when it cannot be measured.
+    warning : str or None
+        Why not, or that the two runs end differently.
+    """
+    other = selected["summary"]
+    if (other["status"] == "diverged") != (trajectory.status == "diverged"):
+        return None, (f"this run ends {trajectory.status}, the selector's run of the same "
+                      f"model {other['status']}: the integrator decides the answer; give "
+                      "--atol-tip or another --integrator")
+    if units.startswith("s"):
+        return abs(float(trajectory.t_stop_s) - float(other["diverged_at_s"])), None
+    t_sel = np.asarray(selected["t_s"])
+    tip_sel = np.asarray(selected["tip_deflection_m"])
+    index = np.searchsorted(t_sel, trajectory.t_s).clip(0, t_sel.size - 1)
+    common = np.isclose(t_sel[index], trajectory.t_s, rtol=1e-12, atol=0.0)
+    if np.count_nonzero(common) < COMMON_SAMPLES:
+        return None, (f"the integrator's share of the error is not measured: --samples "
+                      f"{trajectory.t_s.size} shares {np.count_nonzero(common)} sample times "
+                      f"with the selector's {t_sel.size} (at least {COMMON_SAMPLES} needed; "
+                      "1001, 501, 251 … share all of theirs)")
+    return float(np.max(np.abs(trajectory.tip_deflection_m[common] - tip_sel[index[common]]))), \
+        None
+
+
 def run(satellite: amm.Satellite, maneuver: SpinUp | TorqueSlew, model: str, t_end_s: float,
         modes: int = 5, full: bool = False, integrator: str = "auto",
         samples: int = 1001, max_steps: int | None = None,
