@@ -91,6 +91,24 @@ def test_a_ladder_started_anywhere_answers_as_the_climb_from_the_bottom(monkeypa
     assert set(at_answer) == expected and len(at_answer) == len(expected) < len(cold_runs)
 
 
+def test_a_started_ladder_whose_high_runs_fail_falls_back_to_the_climb(monkeypatch):
+    """Started above the answer, a run the climb from n = 2 never needs may be refused (its
+    step budget, on a longer case than the one before): the climb from the bottom answers."""
+    from compare.selection import maneuvers
+
+    cold = _maneuver(None)
+    fly = maneuvers._fly
+
+    def refusing(satellite, maneuver, model, t_end, n, *args, **kwargs):
+        if n >= 16:
+            raise ValueError("refused: would need more steps than max_steps")
+        return fly(satellite, maneuver, model, t_end, n, *args, **kwargs)
+
+    monkeypatch.setattr(maneuvers, "_fly", refusing)
+    assert cold[0] + 4 < 16  # the answer and the rung above it are below the refused ones
+    assert _maneuver(24) == cold
+
+
 def test_a_bad_ladder_start_is_refused():
     import pytest
 

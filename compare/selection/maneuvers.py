@@ -100,7 +100,8 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         bottom, n = 2). From a rung that meets the tolerance the ladder steps down while
         the rung below meets it too, from one that does not it climbs, so the answer is the
         fewest n meeting the tolerance whenever the estimates fall with n along the ladder,
-        as they do in the validation (docs/guide/sweeps.md); only the cost changes.
+        as measured (docs/guide/sweeps.md); only the cost changes. A run above the answer
+        that fails or exceeds its budget hands the choice back to the climb from n = 2.
 
     Returns
     -------
@@ -168,34 +169,42 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
                      else SAFETY * atol_tip_m)
         return estimate <= tolerance, estimate, diverged
 
-    chosen = None
+    def climb(i: int) -> tuple[int | None, float, bool]:
+        """The ladder from rung ``i``: (n, estimate, diverged) of the answer, n None when
+        even the top rung misses the tolerance (its estimate then)."""
+        meets, estimate, diverged = rung(_LADDER[i])
+        if meets:
+            # started above the bottom: step down while the rung below meets it too
+            while i > 0:
+                lower = rung(_LADDER[i - 1])
+                if not lower[0]:
+                    break
+                i, (meets, estimate, diverged) = i - 1, lower
+            return _LADDER[i], estimate, diverged
+        for n in _LADDER[i + 1:]:
+            meets, estimate, diverged = rung(n)
+            if meets:
+                return n, estimate, diverged
+        return None, estimate, diverged
+
     if modes is not None:
         _, estimate, diverged = rung(modes)
         chosen = (modes, estimate, diverged)
+    elif first == 0:
+        chosen = climb(0)
     else:
-        i = first
-        meets, estimate, diverged = rung(_LADDER[i])
-        if meets:
-            chosen = (_LADDER[i], estimate, diverged)
-            # started above the bottom: step down while the rung below meets it too
-            while i > 0:
-                meets, estimate, diverged = rung(_LADDER[i - 1])
-                if not meets:
-                    break
-                i -= 1
-                chosen = (_LADDER[i], estimate, diverged)
-        else:
-            for n in _LADDER[i + 1:]:
-                meets, estimate, diverged = rung(n)
-                if meets:
-                    chosen = (n, estimate, diverged)
-                    break
-    if chosen is None:
-        n = _LADDER[-1]
-        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
-                             f"{estimate:.1e} m from n = {richer_modes(n)}, above atol_tip_m "
-                             f"{atol_tip_m:g}")
+        try:
+            chosen = climb(first)
+        except (SelectionError, ValueError):
+            # a started ladder may fly rungs above the answer that the climb from n = 2
+            # never needs: when one of those runs fails or exceeds its step budget, the climb
+            # from the bottom decides (reusing the runs made)
+            chosen = climb(0)
     n, estimate, diverged = chosen
+    if n is None:
+        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
+                             f"{estimate:.1e} m from n = {richer_modes(_LADDER[-1])}, above "
+                             f"atol_tip_m {atol_tip_m:g}")
     trajectory = runs[n, use_full]
     left_out.append(LeftOut(f"bending modes above n = {n}", None if diverged else estimate,
                             f"dropped; the n = {richer_modes(n)} run bounds what they carry"))
