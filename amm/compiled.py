@@ -26,7 +26,7 @@ import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
 from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
-from .kernels import SYSTEM_TYPES, hub_motion, inline, jit, rhs
+from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, inline, jit, rhs
 
 __all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
@@ -51,7 +51,7 @@ _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _SYS = SYSTEM_TYPES
 _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(_SYS), _F, _F, _F,
-    nb.boolean)
+    nb.boolean, _I)
 
 
 _Y, _STAGE, _NEW = 0, 1, 2   # rows of the state buffer: accepted state, stage, step result
@@ -168,7 +168,7 @@ def _dense_sample(coeffs, ys, x, y_out, out_i):
 
 @jit(_INTEGRATE_SIG)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system,
-              fixed_step, max_step, h_start, rejected_before):
+              fixed_step, max_step, h_start, rejected_before, kernel):
     """Integrate from ``t0`` towards ``t_end``; return samples at ``t_out`` (sorted, > t0
     except on a first call).
 
@@ -207,7 +207,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     _to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
-    rhs(t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
+    call_rhs(kernel, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
     evaluations = 1
     h = h_start
 
@@ -239,7 +239,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while s <= last:
             target = _NEW if s == _STAGES else _STAGE
             _combine(ys, k, s, h, target)
-            rhs(t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
+            call_rhs(kernel, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
             if s == _STAGES:
                 evaluations += _STAGES
                 error = _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_)

@@ -35,7 +35,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, hub_motion, rhs
+from .kernels import SYSTEM_TYPES, call_rhs, hub_motion
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -46,7 +46,7 @@ _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _IVEC, _VEC)
 _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
-    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
+    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean, _I)
 _SERIES_BELOW = 0.5
 _FACTORIAL = np.array([1.0, 1.0, 2.0, 6.0, 24.0, 120.0])
 _SERIES_TERMS = 8
@@ -256,16 +256,16 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
 
 
 @nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
-                 _MAT, _VEC, _VEC, _VEC), cache=True, no_cpython_wrapper=True)
+                 _MAT, _VEC, _VEC, _VEC, _I), cache=True, no_cpython_wrapper=True)
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel):
+                  positions, velocities, work, physical, derivative, accel, kernel):
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
     N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
     m = mu.size
     state = physical.reshape((1, physical.size))
     _to_physical(modal, row, psi, positions, velocities, state, 0)
     out = derivative.reshape((1, derivative.size))
-    rhs(t, state, 0, out, 0, ints, reals, ops, vecs, work)
+    call_rhs(kernel, t, state, 0, out, 0, ints, reals, ops, vecs, work)
     for i in range(m):
         accel[i] = derivative[velocities[i]]
     for i in range(m):
@@ -281,14 +281,14 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
 @nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
 def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
           positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
-          accel):
+          accel, kernel):
     """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
     if lean:
         _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
                    accel)
         return
     _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel)
+                  positions, velocities, work, physical, derivative, accel, kernel)
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -348,7 +348,7 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
 
 @nb.njit(_INTEGRATE_SIG, cache=True)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
-              fixed_step, max_step, h_start, rejected_before):
+              fixed_step, max_step, h_start, rejected_before, kernel):
     """Integrate from ``t0`` towards ``t_end``; the same contract as
     :func:`amm.compiled.integrate` (states in the physical layout, samples at ``t_out``,
     chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
@@ -455,7 +455,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 modal[row, m + k] = v
         _load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi, to_modal,
               positions, velocities, spin, hub_row, hub_load, lean, work, physical,
-              derivative, accel)
+              derivative, accel, kernel)
         evaluations += 1
         if s < 5:
             s += 1

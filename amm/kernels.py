@@ -24,11 +24,13 @@ from __future__ import annotations
 
 import numba as nb
 import numpy as np
+from numba.core import cgutils, types
 from numba.core import cpu as _cpu
+from numba.extending import intrinsic
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
-           "WORK_ROWS", "jit", "inline"]
+           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address"]
 
 from ._codes import (
     I_FREE,
@@ -81,6 +83,33 @@ call between compiled functions, whose error-status check would keep reference c
 _VEC, _MAT = nb.float64[::1], nb.float64[:, ::1]
 SYSTEM_TYPES = (nb.int64[::1], _VEC, nb.float64[:, :, ::1], _MAT)
 RHS_SIG = nb.void(nb.float64, _MAT, nb.int64, _MAT, nb.int64, *SYSTEM_TYPES, _MAT)
+
+
+@intrinsic
+def call_rhs(typingctx, address, t, ys, yr, out, row, ints, reals, ops, vecs, work):
+    """``rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work)`` through ``address``, the
+    one :func:`rhs_address` returns: how the integrators call the right-hand side.
+
+    A compiled caller of :func:`rhs` itself links a copy of its code, which LLVM optimizes
+    and emits again in every caller (~0.5 s of cold compile each, three callers); through
+    the address the code exists once. The call is the one numba makes directly (its own
+    calling convention and status check; JIT code calls through a register either way).
+    """
+    if (t, ys, yr, out, row, ints, reals, ops, vecs, work) != RHS_SIG.args:
+        return None
+    if not isinstance(address, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        fnty = context.call_conv.get_function_type(types.void, RHS_SIG.args)
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        status, _ = context.call_conv.call_function(builder, fn, types.void, RHS_SIG.args,
+                                                    args[1:])
+        with cgutils.if_unlikely(builder, status.is_error):
+            context.call_conv.return_status_propagate(builder, status)
+        return context.get_dummy_value()
+
+    return types.void(address, *RHS_SIG.args), codegen
 
 
 @inline
@@ -319,3 +348,11 @@ def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
         _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
     elif variant == VARIANT_QUASI_STATIC:
         _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
+
+
+def rhs_address() -> int:
+    """Where the compiled :func:`rhs` starts in this process (numba's calling convention), for
+    :func:`call_rhs`: the integrators take it as their ``kernel`` argument. Valid for the life
+    of the process only: ask again in each process, never store it with a system."""
+    result = rhs.overloads[rhs.signatures[0]]
+    return result.library.get_pointer_to_function(result.fndesc.llvm_func_name)

@@ -15,7 +15,7 @@ from contextlib import contextmanager
 
 import numpy as np
 
-from . import compiled
+from . import compiled, kernels
 from .maneuvers import Maneuver
 from .reference import integrate_reference, numpy_rhs
 
@@ -118,6 +118,7 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
     steps = rejected = evaluations = 0
     status, t_stop = compiled.STATUS_OK, 0.0
     chunk = _chunk_steps(prepared.n_state)
+    kernel = kernels.rhs_address()  # this process's compiled right-hand side
     rtol, atol, fixed = float(rtol), float(atol), float(fixed)
     for index, (a, b) in enumerate(_segments(maneuver, t_end)):
         # a sample on a segment boundary belongs to the first segment
@@ -139,7 +140,7 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
             (y_seg, filled, status, t_stop, s, r, e, y_stop, h,
              rejected_last) = integrator(
                 y, t, b, samples, rtol, atol, allowance, prepared.tip_check, prepared.i2, bound,
-                system, fixed, prepared.max_step_s, h, rejected_last)
+                system, fixed, prepared.max_step_s, h, rejected_last, kernel)
             deliver_signals()
             if progress is not None:
                 progress(float(t_stop))

@@ -377,12 +377,13 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         # (with its own controller memory: the run's starts fresh)
         exponential.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                               float(atol), 1, prepared.tip_check, prepared.i2, bound, system,
-                              prepared.split[:-1] + (np.ones(1),), 0.0, 1.0, 0.0, False)
+                              prepared.split[:-1] + (np.ones(1),), 0.0, 1.0, 0.0, False,
+                              kernels.rhs_address())
     elif method != "scipy":
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                            float(atol), 1, prepared.tip_check, prepared.i2, bound, system, 0.0,
-                           prepared.max_step_s, 1e-9, False)
+                           prepared.max_step_s, 1e-9, False, kernels.rhs_address())
     start = time.perf_counter()
     y_out, filled, status, t_stop, counts, reason, stop_time = runner(
         prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model,

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import amm
-from amm import exponential
+from amm import exponential, kernels
 from amm.maneuvers import SpinUp, TorqueSlew
 from amm.simulation import _prepare, simulate
 
@@ -71,7 +71,8 @@ def test_lean_load_equals_the_kernel_path(maneuver):
     for split in (lean[:-1] + (np.ones(1),), general):
         out = exponential.integrate(np.zeros(prepared.n_state), 0.0, 12.0, t_out, 1e-9, 1e-11,
                                     100000, prepared.tip_check, prepared.i2, 1e3, system,
-                                    split, 0.0, prepared.max_step_s, 0.0, False)
+                                    split, 0.0, prepared.max_step_s, 0.0, False,
+                                    kernels.rhs_address())
         results.append(out)
     assert results[0][4] == results[1][4]  # same steps
     scale = np.max(np.abs(results[1][0]))
