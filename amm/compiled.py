@@ -287,10 +287,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         if abs(tip) > bound:
             status = STATUS_BOUND
             break
-    y_stop = np.empty(n)
-    for i in range(n):
-        y_stop[i] = ys[_Y, i]
-    return (y_out, out_i, status, t, steps, rejected, evaluations, y_stop, h,
+    return (y_out, out_i, status, t, steps, rejected, evaluations, ys[_Y].copy(), h,
             previous_rejected)
 
 

@@ -35,7 +35,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, call_rhs, hub_motion
+from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, jit
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -140,7 +140,7 @@ def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
                       np.ascontiguousarray(tip_physical @ psi))
 
 
-@nb.njit(nb.void(_F, _VEC), cache=True, no_cpython_wrapper=True)
+@jit(nb.void(_F, _VEC), refcounts=False)
 def _coefficients(s, c):
     """c[m] = Σ_p (−s²)^p / (2p + m)!, m = 0…5: φ_j(τL) = c_j I + c_{j+1} τL for L the
     oscillator block [[0, 1], [−ω², 0]] and s = ωτ."""
@@ -163,16 +163,11 @@ def _coefficients(s, c):
 def oscillator_coefficients(s: float) -> np.ndarray:
     """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs)."""
     c = np.zeros(6)
-    _call_coefficients(float(s), c)
+    _coefficients(float(s), c)
     return c
 
 
-@nb.njit(nb.void(_F, _VEC), cache=True)
-def _call_coefficients(s, c):
-    _coefficients(s, c)
-
-
-@nb.njit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC), cache=True, no_cpython_wrapper=True)
+@jit(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC), refcounts=False, wrapper=False)
 def _step_coefficients(h, theta, omega, phi, prop, c):
     """Per mode, the φ-operators of one step applied to a load (0, g): row 2j holds the
     position coefficient, row 2j+1 the velocity one, for j = 0, 1, … (up to 3) the operators
@@ -191,8 +186,7 @@ def _step_coefficients(h, theta, omega, phi, prop, c):
         prop[2, k] = omega[k] * omega[k] * tau * c[1]
 
 
-@nb.njit(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC), cache=True,
-         no_cpython_wrapper=True)
+@jit(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC), refcounts=False, wrapper=False)
 def _spin_product(spin, modal, row, w):
     """w = S̃ξ and (ξ·w, ξ̇·w) for modal[row] = (ξ, ξ̇). Compiled on its own, where LLVM
     vectorizes the product (inlined into the integrator it ran ~3× slower at n = 40)."""
@@ -240,8 +234,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
 
-@nb.njit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), cache=True,
-         no_cpython_wrapper=True)
+@jit(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I), refcounts=False, wrapper=False)
 def _to_physical(modal, row, psi, positions, velocities, out, out_row):
     """out[out_row] = the physical state of modal[row] (x = Ψξ, ẋ = Ψξ̇)."""
     m = psi.shape[0]
@@ -255,19 +248,17 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
         out[out_row, velocities[i]] = v
 
 
-@nb.njit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
-                 _MAT, _VEC, _VEC, _VEC, _I), cache=True, no_cpython_wrapper=True)
+@jit(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
+             _MAT, _MAT, _MAT, _VEC, _I), refcounts=False, wrapper=False)
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
                   positions, velocities, work, physical, derivative, accel, kernel):
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
     N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
     m = mu.size
-    state = physical.reshape((1, physical.size))
-    _to_physical(modal, row, psi, positions, velocities, state, 0)
-    out = derivative.reshape((1, derivative.size))
-    call_rhs(kernel, t, state, 0, out, 0, ints, reals, ops, vecs, work)
+    _to_physical(modal, row, psi, positions, velocities, physical, 0)
+    call_rhs(kernel, t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
     for i in range(m):
-        accel[i] = derivative[velocities[i]]
+        accel[i] = derivative[0, velocities[i]]
     for i in range(m):
         acc = mu[i] * modal[row, i]
         for j in range(m):
@@ -297,8 +288,8 @@ _STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
 _CHECK = 0.75
 
 
-@nb.njit(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
-                 nb.float64[:, :, ::1], _MAT, _VEC), cache=True, no_cpython_wrapper=True)
+@jit(nb.void(_F, _VEC, _MAT, _MAT, _MAT, nb.float64[:, :, :, ::1],
+             nb.float64[:, :, ::1], _MAT, _VEC), refcounts=False, wrapper=False)
 def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
     """The step's coefficients per mode: ``table[s, j, 0|1]`` the position and velocity
     weights of load j in stage s + 2 (s = 4: the result; s = 5: the dense state at ¾ of the
@@ -346,7 +337,7 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch):
             defect[r, k] = (6.0 * p4 - 3.0 * p3 + 0.5 * p2) / (-3.0 / 64.0)
 
 
-@nb.njit(_INTEGRATE_SIG, cache=True)
+@jit(_INTEGRATE_SIG)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
               fixed_step, max_step, h_start, rejected_before, kernel):
     """Integrate from ``t0`` towards ``t_end``; the same contract as
@@ -364,9 +355,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     n = y0.size
     omega = np.sqrt(mu)
     work = np.zeros((WORK_ROWS, ints[5]))
-    physical = np.zeros(n)
-    derivative = np.zeros(n)
-    accel = np.zeros(m)
+    physical = np.zeros((1, n))
+    derivative = np.zeros((1, n))
+    accel = np.zeros((1, m))[0]
     # rows: 0 accepted state, 1 stage, 2 new state
     modal = np.zeros((3, 2 * m))
     for i in range(m):
@@ -381,20 +372,20 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     half = np.zeros((8, m))
     full = np.zeros((8, m))
     check = np.zeros((8, m))
-    table = np.zeros((6, 5, 2, m))
-    prop = np.zeros((3, 3, m))
+    table = np.zeros((60, m)).reshape((6, 5, 2, m))
+    prop = np.zeros((9, m)).reshape((3, 3, m))
     defect = np.zeros((2, m))
     dense_phi = np.zeros((6, m))
     error_time = np.zeros((1, 2 * m))
     dense_prop = np.zeros((3, m))
-    scratch = np.zeros(6)
+    scratch = np.zeros((1, 6))[0]
     h_coefficients = -1.0
     y_out = np.zeros((t_out.size, n))
     y_new = np.zeros((1, n))
     y_old = np.zeros((1, n))
     error_modal = np.zeros((1, 2 * m))
     error_physical = np.zeros((1, n))
-    error_time_physical = np.zeros(n)
+    error_time_physical = np.zeros((1, n))[0]
     for i in range(n):
         y_old[0, i] = y0[i]
     h = h_start

@@ -64,9 +64,12 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     inlined bodies, and those 14 atomic operations cost ~50 ns per call (measured on the
     n = 5 modal right-hand side: 31 ns without, 86 ns with). Where numba no longer offers
     the option (private ``_nrt``), the function is compiled as usual. ``wrapper=False``: no
-    CPython wrapper, for a function only compiled code calls (less to compile).
+    CPython wrapper, for a function only compiled code calls (less to compile). No C-callable
+    wrapper either: nothing here takes a function's C address (:func:`call_rhs` calls numba's
+    own entry point), and each wrapper is code to lower, optimize and emit.
     """
-    options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper)
+    options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
+                   no_cfunc_wrapper=True)
     if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
         options["_nrt"] = False
     return nb.njit(signature, **options)
