@@ -203,7 +203,8 @@ def _spin_product(spin, modal, row, w):
     return s, c
 
 
-@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
+@jit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC),
+     refcounts=False, wrapper=False)
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
     """N of the simplified model in the rest modes, one m × m product
     (docs/theory/exponential-integrator.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
@@ -264,22 +265,6 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
         for j in range(m):
             acc += to_modal[i, j] * accel[j]
         loads[out_row, i] = acc
-
-
-# inlined at its one call site in the integrator: passing the two tuples to a separately
-# compiled function cost ~190 ns per call (measured: 290 ns per lean load against 100 ns
-# with the arrays unpacked)
-@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
-def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-          positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
-          accel, kernel):
-    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
-    if lean:
-        _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
-                   accel)
-        return
-    _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel, kernel)
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -444,9 +429,13 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     v += table[s, j, 1, k] * g
                 modal[row, k] = x
                 modal[row, m + k] = v
-        _load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi, to_modal,
-              positions, velocities, spin, hub_row, hub_load, lean, work, physical,
-              derivative, accel, kernel)
+        if lean:
+            _lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
+                       hub_load, accel)
+        else:
+            _general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
+                          to_modal, positions, velocities, work, physical, derivative, accel,
+                          kernel)
         evaluations += 1
         if s < 5:
             s += 1
