@@ -21,6 +21,8 @@ components inside (contiguous, vectorized), summing in the same order as before.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
@@ -63,7 +65,7 @@ _PY, _PNEW, _P5, _P3 = 0, 1, 2, 3
 @inline
 def _finite(x, row):
     for i in range(x.shape[1]):
-        if not np.isfinite(x[row, i]):
+        if not math.isfinite(x[row, i]):
             return False
     return True
 
@@ -133,7 +135,7 @@ def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
         e3 += (phys[_P3, i] / sc) ** 2
     if e5 == 0.0 and e3 == 0.0:
         return 0.0
-    return abs(h) * e5 / np.sqrt((e5 + 0.01 * e3) * m)
+    return abs(h) * e5 / math.sqrt((e5 + 0.01 * e3) * m)
 
 
 @inline
@@ -243,7 +245,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             if s == _STAGES:
                 evaluations += _STAGES
                 error = _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_)
-                if not np.isfinite(error):
+                if not math.isfinite(error):
                     if not _finite(ys, _NEW):
                         break
                     error = 1e10
@@ -253,7 +255,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     last = _EXTENDED - 1
                     evaluations += _EXTENDED - _STAGES - 1
             s += 1
-        if not np.isfinite(error):
+        if not math.isfinite(error):
             status = STATUS_NONFINITE
             break
         if error >= 1.0:

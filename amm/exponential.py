@@ -28,6 +28,7 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba as nb
@@ -154,8 +155,8 @@ def _coefficients(s, c):
             c[m] = acc / _FACTORIAL[m]
         return
     s2 = s * s
-    c[0] = np.cos(s)
-    c[1] = np.sin(s) / s
+    c[0] = math.cos(s)
+    c[1] = math.sin(s) / s
     for m in range(4):
         c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
 
@@ -338,7 +339,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     lean = lean_flag[0] != 0
     m = mu.size
     n = y0.size
-    omega = np.sqrt(mu)
+    omega = np.zeros((1, m))[0]
+    for k in range(m):
+        omega[k] = math.sqrt(mu[k])
     work = np.zeros((WORK_ROWS, ints[5]))
     physical = np.zeros((1, n))
     derivative = np.zeros((1, n))
@@ -473,16 +476,16 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         embedded_norm = 0.0
         defect_norm = 0.0
         for i in range(n):
-            if not np.isfinite(y_new[0, i]):
+            if not math.isfinite(y_new[0, i]):
                 finite = False
             sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
             embedded_norm += (error_physical[0, i] / sc) ** 2
             defect_norm += (error_time_physical[i] / sc) ** 2
-        error = np.sqrt(max(embedded_norm, defect_norm) / n)
+        error = math.sqrt(max(embedded_norm, defect_norm) / n)
         if not finite:
             status = STATUS_NONFINITE
             break
-        if not np.isfinite(error):
+        if not math.isfinite(error):
             error = 1e10
         if fixed_step > 0.0:
             error = 0.5

@@ -22,8 +22,9 @@ held quasi-static.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
-import numpy as np
 from numba.core import cgutils, types
 from numba.core import cpu as _cpu
 from numba.extending import intrinsic
@@ -121,14 +122,14 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
     if kind == PROFILE_SPIN_UP:
         wf, tf = p0, p1
         if t <= tf:
-            arg = 2.0 * np.pi * t / tf
-            theta = wf * t * t / (2.0 * tf) + wf * tf / (4.0 * np.pi**2) * (np.cos(arg) - 1.0)
-            rate = wf * t / tf - wf / (2.0 * np.pi) * np.sin(arg)
-            return theta, rate, wf / tf * (1.0 - np.cos(arg))
+            arg = 2.0 * math.pi * t / tf
+            theta = wf * t * t / (2.0 * tf) + wf * tf / (4.0 * math.pi**2) * (math.cos(arg) - 1.0)
+            rate = wf * t / tf - wf / (2.0 * math.pi) * math.sin(arg)
+            return theta, rate, wf / tf * (1.0 - math.cos(arg))
         return wf * tf / 2.0 + wf * (t - tf), wf, 0.0
     tau0, period = p0, p1
     if t <= period:
-        return 0.0, 0.0, tau0 * np.sin(2.0 * np.pi * t / period)
+        return 0.0, 0.0, tau0 * math.sin(2.0 * math.pi * t / period)
     return 0.0, 0.0, 0.0
 
 
