@@ -95,7 +95,7 @@ def call_rhs(typingctx, address, t, ys, yr, out, row, ints, reals, ops, vecs, wo
     one :func:`rhs_address` returns: how the integrators call the right-hand side.
 
     A compiled caller of :func:`rhs` itself links a copy of its code, which LLVM optimizes
-    and emits again in every caller (~0.5 s of cold compile each, three callers); through
+    and emits again in every caller (0.3–0.5 s of cold compile each, three callers); through
     the address the code exists once. The call is the one numba makes directly (its own
     calling convention and status check; JIT code calls through a register either way).
     """

@@ -118,3 +118,26 @@ def test_modal_divergence_is_detected_on_the_tip():
 def test_bad_coordinates_are_refused():
     with pytest.raises(ValueError, match="coordinates"):
         simulate(SAT, SLEW, "foam", 1.0, coordinates="physical")
+
+
+def test_integrators_call_the_one_compiled_rhs_through_its_address():
+    # kernels.call_rhs(rhs_address(), ...) is kernels.rhs itself: the address is the one
+    # numba's first-class functions find for rhs's numba entry point, and a compiled call
+    # through it writes the derivative a Python call of rhs writes, to the bit
+    import numba as nb
+    from numba.experimental.function_type import _get_jit_address
+
+    assert kernels.rhs_address() == _get_jit_address(kernels.rhs, kernels.RHS_SIG)
+
+    @nb.njit
+    def through_address(address, t, ys, out, ints, reals, ops, vecs, work):
+        kernels.call_rhs(address, t, ys, 0, out, 0, ints, reals, ops, vecs, work)
+
+    system = compiled_system(modal_matrices(SAT, 4), kernels.VARIANT_FULL, True, 1.0,
+                             SLEW.kernel_code)
+    y = np.random.default_rng(3).normal(scale=0.1, size=2 + 4 * 4)
+    work = np.zeros((kernels.WORK_ROWS, int(system[0][I_WIDTH])))
+    out = np.zeros((1, y.size))
+    through_address(kernels.rhs_address(), 4.0, y[None, :].copy(), out, *system, work)
+    assert np.array_equal(out[0], _derivative(system, y, 4.0))
+    assert np.any(out[0] != 0.0)
