@@ -23,6 +23,30 @@ def test_torque_json_summary(capsys):
     assert out["residual_tip_amplitude_m"] <= out["peak_tip_deflection_m"]
 
 
+@pytest.mark.parametrize("extra,low,high", [
+    # the default integrator against the selector's far tighter run: measured 3.4e-9 m
+    ([], 1e-11, 1e-7),
+    # the residual method holds modes above 150 rad/s quasi-static: measured 1.1e-4 m, the
+    # error its own guide table gives for this cutoff
+    (["--integrator", "residual", "--modes", "8"], 1e-5, 1e-3)])
+def test_the_printed_runs_integrator_error_is_in_the_budget(capsys, extra, low, high):
+    assert main(["simulate", "torque", "--model", "foam", "--json", *extra]) == 0
+    out = json.loads(capsys.readouterr().out)
+    share = out["error_budget"]["integrator"]
+    assert low < share < high
+    assert out["total_estimated_error"] == pytest.approx(
+        sum(v for v in out["error_budget"].values() if v is not None), rel=1e-12)
+
+
+def test_an_unmeasurable_integrator_share_is_said(capsys):
+    # 777 samples share 9 times with the selector's 1001: not enough for a maximum
+    assert main(["simulate", "torque", "--model", "foam", "--samples", "777", "--t-end", "20",
+                 "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["error_budget"]["integrator"] is None
+    assert any("not measured" in w for w in out["warnings"])
+
+
 def test_diverged_slew_reports_when_and_why(capsys):
     assert main(["simulate", "slew", "--model", "tlam", "--wf", "2", "--json"]) == 0
     out = json.loads(capsys.readouterr().out)
@@ -70,6 +94,15 @@ def test_bench_refuses_a_scene_for_maneuvers(tmp_path, capsys):
 def test_huge_run_is_refused_up_front_naming_t_end(capsys):
     # 1e6 s at the stability cap of the fifth mode (0.0445 s) is ~2.2e7 steps > 2e6
     assert main(["simulate", "torque", "--model", "foam", "--t-end", "1e6", "--json"]) == 2
+    err = capsys.readouterr().err
+    assert "--t-end" in err and "--max-steps" in err and err.count("\n") == 1
+
+
+def test_t_end_near_the_float_range_is_refused_not_crashed(capsys):
+    # 1e308 s over the full model's 0.039 s step limit overflows to inf steps: still refused
+    # with the one-line message, not a numerical failure
+    assert main(["simulate", "torque", "--model", "foam", "--full", "--t-end", "1e308",
+                 "--json"]) == 2
     err = capsys.readouterr().err
     assert "--t-end" in err and "--max-steps" in err and err.count("\n") == 1
 
