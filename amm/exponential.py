@@ -333,7 +333,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
     free hub: r = ψ0 (τ − 2θ̇ ξ̇·w) + θ̇² w, θ̈ = ψ0·(r − μξ)/(1 + |ψ0|² s), N = r − ψ0 s θ̈;
     prescribed hub: N = θ̇² w − ṽ θ̈. Compiled on its own, its arrays passed unpacked:
     inlined into the integrator at numba's IR level it cost ~0.5 s more cold compile and
-    ran ~2× slower (n = 5)."""
+    ran ~1.7× slower (n = 5)."""
     m = mu.size
     _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     free = ints[I_FREE] != 0
