@@ -22,13 +22,16 @@ held quasi-static.
 
 from __future__ import annotations
 
+import math
+
 import numba as nb
-import numpy as np
+from numba.core import cgutils, types
 from numba.core import cpu as _cpu
+from numba.extending import intrinsic
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
-           "WORK_ROWS", "jit", "inline"]
+           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address"]
 
 from ._codes import (
     I_FREE,
@@ -62,9 +65,12 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     inlined bodies, and those 14 atomic operations cost ~50 ns per call (measured on the
     n = 5 modal right-hand side: 31 ns without, 86 ns with). Where numba no longer offers
     the option (private ``_nrt``), the function is compiled as usual. ``wrapper=False``: no
-    CPython wrapper, for a function only compiled code calls (less to compile).
+    CPython wrapper, for a function only compiled code calls (less to compile). No C-callable
+    wrapper either: nothing here takes a function's C address (:func:`call_rhs` calls numba's
+    own entry point), and each wrapper is code to lower, optimize and emit.
     """
-    options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper)
+    options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
+                   no_cfunc_wrapper=True)
     if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
         options["_nrt"] = False
     return nb.njit(signature, **options)
@@ -83,20 +89,47 @@ SYSTEM_TYPES = (nb.int64[::1], _VEC, nb.float64[:, :, ::1], _MAT)
 RHS_SIG = nb.void(nb.float64, _MAT, nb.int64, _MAT, nb.int64, *SYSTEM_TYPES, _MAT)
 
 
+@intrinsic
+def call_rhs(typingctx, address, t, ys, yr, out, row, ints, reals, ops, vecs, work):
+    """``rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work)`` through ``address``, the
+    one :func:`rhs_address` returns: how the integrators call the right-hand side.
+
+    A compiled caller of :func:`rhs` itself links a copy of its code, which LLVM optimizes
+    and emits again in every caller (0.3–0.5 s of cold compile each, three callers); through
+    the address the code exists once. The call is the one numba makes directly (its own
+    calling convention and status check; JIT code calls through a register either way).
+    """
+    if (t, ys, yr, out, row, ints, reals, ops, vecs, work) != RHS_SIG.args:
+        return None
+    if not isinstance(address, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        fnty = context.call_conv.get_function_type(types.void, RHS_SIG.args)
+        fn = builder.inttoptr(args[0], fnty.as_pointer())
+        status, _ = context.call_conv.call_function(builder, fn, types.void, RHS_SIG.args,
+                                                    args[1:])
+        with cgutils.if_unlikely(builder, status.is_error):
+            context.call_conv.return_status_propagate(builder, status)
+        return context.get_dummy_value()
+
+    return types.void(address, *RHS_SIG.args), codegen
+
+
 @inline
 def hub_motion(kind: int, p0: float, p1: float, t: float):
     """(θ, θ̇, θ̈) of the prescribed spin-up, or (0, 0, torque) for the torque slew."""
     if kind == PROFILE_SPIN_UP:
         wf, tf = p0, p1
         if t <= tf:
-            arg = 2.0 * np.pi * t / tf
-            theta = wf * t * t / (2.0 * tf) + wf * tf / (4.0 * np.pi**2) * (np.cos(arg) - 1.0)
-            rate = wf * t / tf - wf / (2.0 * np.pi) * np.sin(arg)
-            return theta, rate, wf / tf * (1.0 - np.cos(arg))
+            arg = 2.0 * math.pi * t / tf
+            theta = wf * t * t / (2.0 * tf) + wf * tf / (4.0 * math.pi**2) * (math.cos(arg) - 1.0)
+            rate = wf * t / tf - wf / (2.0 * math.pi) * math.sin(arg)
+            return theta, rate, wf / tf * (1.0 - math.cos(arg))
         return wf * tf / 2.0 + wf * (t - tf), wf, 0.0
     tau0, period = p0, p1
     if t <= period:
-        return 0.0, 0.0, tau0 * np.sin(2.0 * np.pi * t / period)
+        return 0.0, 0.0, tau0 * math.sin(2.0 * math.pi * t / period)
     return 0.0, 0.0, 0.0
 
 
@@ -319,3 +352,11 @@ def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
         _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
     elif variant == VARIANT_QUASI_STATIC:
         _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
+
+
+def rhs_address() -> int:
+    """Where the compiled :func:`rhs` starts in this process (numba's calling convention), for
+    :func:`call_rhs`: the integrators take it as their ``kernel`` argument. Valid for the life
+    of the process only: ask again in each process, never store it with a system."""
+    result = rhs.overloads[rhs.signatures[0]]
+    return result.library.get_pointer_to_function(result.fndesc.llvm_func_name)
