@@ -28,6 +28,7 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numba as nb
@@ -35,7 +36,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, hub_motion, jit, rhs
+from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, jit
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -46,7 +47,7 @@ _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, _IVEC, _VEC)
 _INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
-    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean)
+    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean, _I)
 _SERIES_BELOW = 0.5
 
 
@@ -245,9 +246,9 @@ def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
     return c
 
 
-@nb.njit(nb.void(_F, _F, _VEC), cache=True)
+@jit(nb.void(_F, _F, _VEC), refcounts=False)
 def _call_coefficients(s, rho, c):
-    _coefficients(s, np.cos(s), np.sin(s), c)
+    _coefficients(s, math.cos(s), math.sin(s), c)
     if rho != 1.0:
         _damp(s, rho, c)
 
@@ -281,9 +282,9 @@ def _angles(h, theta, omega, damping, trig):
     """trig = (cos ωθh, sin ωθh, exp(−ζωθh)) per mode."""
     for k in range(omega.size):
         s = omega[k] * theta * h
-        trig[0, k] = np.cos(s)
-        trig[1, k] = np.sin(s)
-        trig[2, k] = np.exp(-damping[k] * s)
+        trig[0, k] = math.cos(s)
+        trig[1, k] = math.sin(s)
+        trig[2, k] = math.exp(-damping[k] * s)
 
 
 @_lean(nb.void(_MAT, nb.float64[:, :, ::1]))
@@ -325,12 +326,14 @@ def _spin_product(spin, modal, row, w):
     return s, c
 
 
-@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
+@_lean(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC))
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
     """N of the simplified model in the rest modes, one m × m product
     (docs/theory/exponential-integrator.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
     free hub: r = ψ0 (τ − 2θ̇ ξ̇·w) + θ̇² w, θ̈ = ψ0·(r − μξ)/(1 + |ψ0|² s), N = r − ψ0 s θ̈;
-    prescribed hub: N = θ̇² w − ṽ θ̈."""
+    prescribed hub: N = θ̇² w − ṽ θ̈. Compiled on its own, its arrays passed unpacked:
+    inlined into the integrator at numba's IR level it cost ~0.5 s more cold compile and
+    ran ~1.7× slower (n = 5)."""
     m = mu.size
     _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     free = ints[I_FREE] != 0
@@ -371,14 +374,15 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
 
 
 @_lean(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
-               _MAT, _MAT, _MAT, _VEC))
+               _MAT, _MAT, _MAT, _VEC, _I))
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel):
+                  positions, velocities, work, physical, derivative, accel, kernel):
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
-    N = ΨᵀM0ẍ + μξ. Compiled on its own: inlined, it doubled the integrator's compile time."""
+    N = ΨᵀM0ẍ + μξ, ``kernel`` = :func:`amm.kernels.rhs_address`. Compiled on its own:
+    inlined, it doubled the integrator's compile time."""
     m = mu.size
     _to_physical(modal, row, psi, positions, velocities, physical, 0)
-    rhs(t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
+    call_rhs(kernel, t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
     for i in range(m):
         accel[i] = derivative[0, velocities[i]]
     for i in range(m):
@@ -386,22 +390,6 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
         for j in range(m):
             acc += to_modal[i, j] * accel[j]
         loads[out_row, i] = acc
-
-
-# inlined at its one call site in the integrator: passing the two tuples to a separately
-# compiled function cost ~190 ns per call (measured: 290 ns per lean load against 100 ns
-# with the arrays unpacked)
-@nb.njit(cache=True, no_cpython_wrapper=True, inline="always")
-def _load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-          positions, velocities, spin, hub_row, hub_load, lean, work, physical, derivative,
-          accel):
-    """loads[out_row] = N(t, ξ, ξ̇) for modal[row] = (ξ, ξ̇)."""
-    if lean:
-        _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
-                   accel)
-        return
-    _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel)
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -462,15 +450,18 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
             defect[r, k] = (6.0 * p4 - 3.0 * p3 + 0.5 * p2) / (-3.0 / 64.0)
 
 
-@nb.njit(_INTEGRATE_SIG, cache=True)
+@jit(_INTEGRATE_SIG)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
-              fixed_step, max_step, h_start, rejected_before):
+              fixed_step, max_step, h_start, rejected_before, kernel):
     """Integrate from ``t0`` towards ``t_end``; the same contract as
     :func:`amm.compiled.integrate` (states in the physical layout, samples at ``t_out``,
     chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
 
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
-    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike.
+    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike; ``kernel``
+    is :func:`amm.kernels.rhs_address` (the full model's load calls the compiled ``rhs``
+    there). Every work array is a 2-D ``np.zeros`` or a row or reshape of one, so numba
+    compiles one allocation for both integrators (docs/guide/performance.md).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
      lean_flag, memory) = split
@@ -478,11 +469,13 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     lean = lean_flag[0] != 0
     m = mu.size
     n = y0.size
-    omega = np.sqrt(mu)
+    omega = np.zeros((1, m))[0]
+    for k in range(m):
+        omega[k] = math.sqrt(mu[k])
     work = np.zeros((WORK_ROWS, ints[5]))
     physical = np.zeros((1, n))
     derivative = np.zeros((1, n))
-    accel = np.zeros(m)
+    accel = np.zeros((1, m))[0]
     # rows: 0 accepted state, 1 stage, 2 new state
     modal = np.zeros((3, 2 * m))
     for i in range(m):
@@ -497,16 +490,16 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     half = np.zeros((8, m))
     full = np.zeros((8, m))
     check = np.zeros((8, m))
-    table = np.zeros((6, 5, 2, m))
-    prop = np.zeros((3, 3, m))
+    table = np.zeros((60, m)).reshape((6, 5, 2, m))
+    prop = np.zeros((9, m)).reshape((3, 3, m))
     defect = np.zeros((2, m))
     dense_phi = np.zeros((6, m))
     error_time = np.zeros((1, 2 * m))
     dense_prop = np.zeros((3, m))
-    scratch = np.zeros(6)
-    undamped = np.zeros(m)
+    scratch = np.zeros((1, 6))[0]
+    undamped = np.zeros((1, m))[0]
     quarter = np.zeros((3, m))
-    trig = np.zeros((3, 3, m))
+    trig = np.zeros((9, m)).reshape((3, 3, m))
     dense_trig = np.zeros((3, m))
     h_coefficients = -1.0
     y_out = np.zeros((t_out.size, n))
@@ -514,7 +507,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     y_old = np.zeros((1, n))
     error_modal = np.zeros((1, 2 * m))
     error_physical = np.zeros((1, n))
-    error_time_physical = np.zeros(n)
+    error_time_physical = np.zeros((1, n))[0]
     for i in range(n):
         y_old[0, i] = y0[i]
     h = h_start
@@ -574,9 +567,13 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     v += table[s, j, 1, k] * g
                 modal[row, k] = x
                 modal[row, m + k] = v
-        _load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi, to_modal,
-              positions, velocities, spin, hub_row, hub_load, lean, work, physical,
-              derivative, accel)
+        if lean:
+            _lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
+                       hub_load, accel)
+        else:
+            _general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
+                          to_modal, positions, velocities, work, physical, derivative, accel,
+                          kernel)
         evaluations += 1
         if s < 5:
             s += 1
@@ -614,16 +611,16 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         embedded_norm = 0.0
         defect_norm = 0.0
         for i in range(n):
-            if not np.isfinite(y_new[0, i]):
+            if not math.isfinite(y_new[0, i]):
                 finite = False
             sc = atol + max(abs(y_old[0, i]), abs(y_new[0, i])) * rtol
             embedded_norm += (error_physical[0, i] / sc) ** 2
             defect_norm += (error_time_physical[i] / sc) ** 2
-        error = np.sqrt(max(embedded_norm, defect_norm) / n)
+        error = math.sqrt(max(embedded_norm, defect_norm) / n)
         if not finite:
             status = STATUS_NONFINITE
             break
-        if not np.isfinite(error):
+        if not math.isfinite(error):
             error = 1e10
         if fixed_step > 0.0:
             error = 0.5
@@ -658,7 +655,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     # ρ × the exact interpolant + (1 − ρ) × the slow manifold of the
                     # quadratic p through N1, N5, N4 (x = p/μ − p''/μ², ẋ = p'/μ): at θ = 1
                     # what the step's damped coefficients give
-                    rho = np.exp(-damping[k] * omega[k] * theta * h)
+                    rho = math.exp(-damping[k] * omega[k] * theta * h)
                     n1, n5, n4 = loads[0, k], loads[4, k], loads[3, k]
                     d1 = (-3.0 * n1 + 4.0 * n5 - n4) / h
                     d2 = (2.0 * n1 - 4.0 * n5 + 2.0 * n4) / (h * h)
