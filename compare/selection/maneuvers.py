@@ -52,6 +52,16 @@ def _fly(satellite, maneuver, model, t_end, n, full, rtol, max_steps=None):
                     atol=1e-2 * rtol, samples=SAMPLES, **budget)
 
 
+def _first_rung(start_modes: int | None) -> int:
+    """Index of the ladder rung a climb starts from: the largest rung <= ``start_modes``."""
+    if start_modes is None:
+        return 0
+    if isinstance(start_modes, bool) or not isinstance(start_modes, (int, np.integer)) \
+            or start_modes < 1:
+        raise ValueError(f"start_modes must be an integer >= 1, got {start_modes!r}")
+    return max(i for i, n in enumerate(_LADDER) if n <= max(start_modes, _LADDER[0]))
+
+
 def _difference(a, b) -> float:
     if a.status != "ok" or b.status != "ok":
         if a.status == b.status == "diverged":
@@ -63,7 +73,8 @@ def _difference(a, b) -> float:
 def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip_m: float,
                     *, modes: int | None = None, full: bool | None = None,
                     kind: str = "spin-up", measure_axial: bool = True,
-                    max_steps: int | None = None) -> Answer:
+                    max_steps: int | None = None,
+                    start_modes: int | None = None) -> Answer:
     """Fly ``maneuver`` with the fewest modes whose tip deflection is within ``atol_tip_m``.
 
     Parameters
@@ -84,6 +95,13 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         With ``full=False``: still measure the axial field's effect (n = 2) and report it.
     max_steps : int, optional
         Step budget of each run (amm's default when None).
+    start_modes : int, optional
+        Where the ladder starts (a sweep passes the n of the case before; default its
+        bottom, n = 2). From a rung that meets the tolerance the ladder steps down while
+        the rung below meets it too, from one that does not it climbs, so the answer is the
+        fewest n meeting the tolerance whenever the estimates fall with n along the ladder,
+        as measured (docs/guide/sweeps.md); only the cost changes. A run above the answer
+        that fails or exceeds its budget hands the choice back to the climb from n = 2.
 
     Returns
     -------
@@ -99,6 +117,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         When a run would need more steps than its budget (refused before it starts).
     """
     start = time.perf_counter()
+    first = _first_rung(start_modes)
     satellite = amm_satellite(scene, "in", hub=maneuver.hub)
     rtol = integrator_rtol(atol_tip_m, scene.length)
     runs: dict[tuple[int, bool], object] = {}
@@ -142,21 +161,50 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
     elif not scene.axial_known:
         left_out.append(LeftOut("axial field (full model)", None,
                                 "the scene gives no axial stiffness: inextensible beam"))
-    ladder = (modes,) if modes is not None else _LADDER
-    chosen = None
-    for n in ladder:
+
+    def rung(n: int) -> tuple[bool, float, bool]:
         estimate = _difference(fly(n, use_full), fly(richer_modes(n), use_full))
         diverged = runs[n, use_full].status == "diverged"
         tolerance = (DIVERGENCE_TIME_RTOL * runs[n, use_full].t_stop_s if diverged
                      else SAFETY * atol_tip_m)
-        if modes is not None or estimate <= tolerance:
-            chosen = (n, estimate, diverged)
-            break
-    if chosen is None:
-        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
-                             f"{estimate:.1e} m from n = {richer_modes(n)}, above atol_tip_m "
-                             f"{atol_tip_m:g}")
+        return estimate <= tolerance, estimate, diverged
+
+    def climb(i: int) -> tuple[int | None, float, bool]:
+        """The ladder from rung ``i``: (n, estimate, diverged) of the answer, n None when
+        even the top rung misses the tolerance (its estimate then)."""
+        meets, estimate, diverged = rung(_LADDER[i])
+        if meets:
+            # started above the bottom: step down while the rung below meets it too
+            while i > 0:
+                lower = rung(_LADDER[i - 1])
+                if not lower[0]:
+                    break
+                i, (meets, estimate, diverged) = i - 1, lower
+            return _LADDER[i], estimate, diverged
+        for n in _LADDER[i + 1:]:
+            meets, estimate, diverged = rung(n)
+            if meets:
+                return n, estimate, diverged
+        return None, estimate, diverged
+
+    if modes is not None:
+        _, estimate, diverged = rung(modes)
+        chosen = (modes, estimate, diverged)
+    elif first == 0:
+        chosen = climb(0)
+    else:
+        try:
+            chosen = climb(first)
+        except (SelectionError, ValueError):
+            # a started ladder may fly rungs above the answer that the climb from n = 2
+            # never needs: when one of those runs fails or exceeds its step budget, the climb
+            # from the bottom decides (reusing the runs made)
+            chosen = climb(0)
     n, estimate, diverged = chosen
+    if n is None:
+        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
+                             f"{estimate:.1e} m from n = {richer_modes(_LADDER[-1])}, above "
+                             f"atol_tip_m {atol_tip_m:g}")
     trajectory = runs[n, use_full]
     left_out.append(LeftOut(f"bending modes above n = {n}", None if diverged else estimate,
                             f"dropped; the n = {richer_modes(n)} run bounds what they carry"))
