@@ -18,6 +18,7 @@ On one processor, or where ``fork`` is not available, every task runs here in qu
 from __future__ import annotations
 
 import multiprocessing
+import signal
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -98,6 +99,11 @@ def _portable(exc: BaseException) -> BaseException:
 
 def _second_process(queue: Sequence[Task], counter, connection) -> None:
     """The forked process's loop: take, run, send the result, until the queue is empty."""
+    # the fork inherits the command's SIGTERM-to-exception handler and Ctrl-C: this process is
+    # ended by the first one (terminate, on its own failure or interruption), so it dies
+    # quietly on SIGTERM and leaves Ctrl-C to the first (it printed a traceback otherwise)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
         with single_blas_thread():
             while (index := _take(counter)) < len(queue):
