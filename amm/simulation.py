@@ -97,13 +97,14 @@ COORDINATES: tuple[str, ...] = ("modal", "assumed")
 METHODS: tuple[str, ...] = ("auto", "compiled", "scipy", "residual", "exponential")
 AUTO_EXPONENTIAL_ABOVE_RAD_S = 300.0
 """``method="auto"`` integrates with compiled DOP853 while the highest elastic frequency is at
-most 300 rad/s, and with the exponential method above it. Measured at equal tip error on the
-τ0 = 300 N·m slew and the 1 rad/s spin-up (best of 5, one run): n = 5 (ω_max = 107 rad/s),
-DOP853 reaches 1.0e-9 m in 3.4 ms against the exponential method's 1.7e-9 m in 5.3 ms (spin-up:
-1.8e-10 m in 0.9 ms against 6.8e-10 m in 2.2 ms); n = 8 (≈ 300 rad/s) is even (3.7e-9 m in
-7.2 ms against 6.4e-9 m in 5.2 ms); from n = 12 (≈ 700 rad/s) DOP853 is bound by its stability
-cap and the exponential method wins (7.8e-10 m in 12 ms against 2.4e-9 m in 14 ms; spin-up
-5.3e-9 m in 2.3 ms against 9.3 ms), and the more so the more modes. The full model's axial
+most 300 rad/s, and with the exponential method above it. Measured at equal tip error (best of
+5, one quiet run, against DOP853 at rtol 1e-12): n = 5 (ω_max = 107 rad/s) is even — on the
+τ0 = 300 N·m slew the exponential method reaches 1.0e-9 m in 3.5 ms against DOP853's 3.9 ms,
+on the 1 rad/s spin-up DOP853 reaches 2.9e-10 m in 1.6 ms against 3.6e-10 m in 2.1 ms — so
+the paper's five modes keep the integrator its figures were checked with; from n = 8
+(≈ 300 rad/s) the exponential method is 1.5–3× faster (slew 5.9e-10 m in 5.9 ms against
+2.0e-10 m in 13.9 ms, spin-up 2.0e-9 m in 1.7 ms against 4.4e-12 m in 4.9 ms), and the more
+so the more modes, since DOP853's step is bound by their stability. The full model's axial
 modes (≥ 800 rad/s) always take the exponential method."""
 DEFAULT_CUTOFF_RAD_S = 150.0
 """Residual method: bending modes above 150 rad/s are held quasi-static. It integrates the
