@@ -117,6 +117,35 @@ def test_damped_coefficients_give_the_slow_manifold():
     np.testing.assert_allclose(half, 0.5 * (exact + c), rtol=1e-13, atol=1e-18)
 
 
+def test_angle_multiples_match_the_direct_functions():
+    # the step's cos/sin/exp at ½, 1 and ¾ of it come from those of a quarter step by double-
+    # and sum-angle formulas: against the direct functions over ωh up to 4e4 (41 modes at
+    # n = 40 reach ~1e4), within a few ulps of the angle itself (ωθh rounds differently from
+    # 3 × ωh/4: that rounding, ~1.8e-12 at 1.5e4, is the size of either's error)
+    import numba as nb
+
+    @nb.njit
+    def harness(h, omega, damping, quarter, trig):
+        exponential._angles(h, 0.25, omega, damping, quarter)
+        exponential._multiples(quarter, trig)
+
+    rng = np.random.default_rng(7)
+    omega = np.ascontiguousarray(np.sort(rng.uniform(0.0, 4e4, 64)))
+    damping = np.where(rng.uniform(size=64) < 0.5, 0.1, 0.0)
+    quarter, trig = np.zeros((3, 64)), np.zeros((3, 3, 64))
+    h = 1.0
+    harness(h, omega, damping, quarter, trig)
+    for row, theta in enumerate((0.5, 1.0, 0.75)):
+        s = omega * theta * h
+        ulps = 8.0 * np.spacing(np.maximum(s, 1.0))
+        assert np.all(np.abs(trig[row, 0] - np.cos(s)) <= ulps)
+        assert np.all(np.abs(trig[row, 1] - np.sin(s)) <= ulps)
+        # exp(−a) carries a's rounding as a relative error a·ε
+        decay = np.exp(-damping * s)
+        assert np.all(np.abs(trig[row, 2] - decay)
+                      <= 8.0 * np.finfo(float).eps * np.maximum(damping * s, 1.0) * decay)
+
+
 def test_axial_damping_removes_the_aliasing(monkeypatch):
     # undamped, the full model's free axial vibration is aliased by steps with ω_a h > 1
     # (measured at rtol 1e-9: tip error 7.4e-7 m, against 2.8e-9 m damped), which neither
