@@ -272,12 +272,27 @@ def test_resume_reruns_the_cases_whose_tolerance_changed(tmp_path):
      "--param modes applies to --method amm only"),
     (["--kind", "frequencies", "--param", "elements=40"],
      "--param elements applies to --method fe only"),
+    # spins beyond the beam's scales, as the single commands refuse them (they were recorded
+    # as overflow errors)
+    (["--kind", "frequencies", "--param", "omega=0,1e300"], "--param omega 1e+300 rad/s"),
+    (["--kind", "slew", "--param", "wf=1e12"], "--param wf 1e+12 rad/s"),
+    (["--param", "tau0=1e300"], "--param tau0 * period / hub inertia"),
 ])
 def test_cli_refuses_bad_tolerances(argv, message, tmp_path, capsys):
     out = tmp_path / "s"
     assert main(["sweep", *argv, "--out", str(out)]) == 2
     err = capsys.readouterr().err
     assert message in err and err.count("\n") == 1 and not out.exists()
+
+
+def test_an_out_path_that_is_a_file_is_refused_and_kept(tmp_path, capsys):
+    out = tmp_path / "results"
+    out.write_text("someone's file")
+    assert main(["sweep", "--kind", "frequencies", "--param", "omega=1", "--out",
+                 str(out)]) == 2
+    err = capsys.readouterr().err
+    assert "exists and is not a folder" in err and err.count("\n") == 1
+    assert out.read_text() == "someone's file"
 
 
 def test_a_non_finite_result_is_an_error_record_not_a_crash(tmp_path, monkeypatch):

@@ -3,10 +3,33 @@
 from __future__ import annotations
 
 import argparse
+import os
 
 from compare.cli.common import RunFailure, UsageError
 
 __all__ = ["register"]
+
+
+def _check_spins(kind: str, cases) -> None:
+    """Refuse up front, as the single commands do, a grid point whose spin is beyond what the
+    beam's scales allow (it would otherwise be recorded as an overflow error)."""
+    from compare.scenes.scales import check_spin
+
+    for case in cases:
+        s = case.settings
+        if kind == "frequencies":
+            spin, flag = s["omega"], "--param omega"
+        elif kind == "slew":
+            spin, flag = s["wf"], "--param wf"
+        else:
+            spin = abs(s["tau0"]) * s["period"] / (case.scene.hub_inertia or 1.0)
+            flag = "--param tau0 * period / hub inertia (the hub rate it gives)"
+        try:
+            check_spin(case.scene, spin, flag)
+        except UsageError:
+            raise
+        except (ValueError, ArithmeticError):
+            continue  # a structure out of its range: that case is recorded as an error
 
 
 def _sweep(args: argparse.Namespace) -> str:
@@ -47,9 +70,16 @@ def _sweep(args: argparse.Namespace) -> str:
         from compare.sweeps.runner import plan
 
         grid(list(parameters))
-        plan(spec)  # tolerance ranges and route sizes, before the folder is made
+        cases = plan(spec)  # tolerance ranges and route sizes, before the folder is made
     except ValueError as exc:
         raise UsageError(f"flexsat: error: {exc}") from None
+    if kind != "frequencies" and spec.scene.plane != "in":
+        raise UsageError(f"flexsat: error: {args.scene_file}: [beam] plane = "
+                         f"{spec.scene.plane!r}, but maneuvers are modelled for in-plane "
+                         "(chordwise) bending only; use plane = 'in'")
+    _check_spins(kind, cases)
+    if os.path.lexists(args.out) and not os.path.isdir(args.out):
+        raise UsageError(f"flexsat: error: --out {args.out!r} exists and is not a folder")
     summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
                         retry_failed=args.retry_failed).payload
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary["statuses"].items()))
