@@ -51,6 +51,12 @@ def test_range_and_list_values():
     ("tau0=1:2:1", "torque", "count of 1 needs start == stop"),
     ("tau0=nan", "torque", "finite"),
     ("tau0=1:10:1e9", "torque", "count must be <= 100000"),
+    ("modes=0,5", "torque", "modes: values must be in \\[1, 200\\], got 0"),
+    ("modes=300", "frequencies", "in \\[1, 200\\]"),
+    ("elements=20000", "frequencies", "in \\[1, 12000\\]"),
+    ("t_end=-1", "torque", "t_end: values must be > 0"),
+    ("period=0", "torque", "period: values must be > 0"),
+    ("tf=0:1:2", "slew", "tf: values must be > 0"),
 ])
 def test_bad_parameters_are_refused(text, kind, message):
     with pytest.raises(ValueError, match=message):

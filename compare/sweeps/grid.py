@@ -29,6 +29,14 @@ _CASE_FIELDS: dict[str, tuple[str, ...]] = {
     "frequencies": ("omega", "modes", "elements"),
 }
 INTEGER_PARAMETERS: tuple[str, ...] = ("modes", "elements")
+_CASE_RANGES: dict[str, tuple[float, float, str]] = {
+    "modes": (1, 200, "in [1, 200]"),             # as flexsat simulate/frequencies --modes
+    "elements": (1, 12000, "in [1, 12000]"),      # fem_beam.operators.MAX_ELEMENTS
+    "t_end": (0.0, math.inf, "> 0"), "period": (0.0, math.inf, "> 0"),
+    "tf": (0.0, math.inf, "> 0"),
+}
+"""Case settings refused at parse time, as the single commands refuse them (a structure field
+out of its range is one case's error, recorded with its message)."""
 
 PARAMETERS: dict[str, str] = {
     **{name: "structure" for name in STRUCTURE_FIELDS},
@@ -121,6 +129,10 @@ def parse_parameter(text: str, kind: str) -> Parameter:
         raise ValueError(f"--param {name}: use start:stop:count or v1,v2,..., got {spec!r}")
     if name in INTEGER_PARAMETERS and any(v != int(v) for v in values):
         raise ValueError(f"--param {name}: values must be integers, got {spec!r}")
+    low, high, what = _CASE_RANGES.get(name, (-math.inf, math.inf, ""))
+    bad = [v for v in values if not (low < v <= high if what == "> 0" else low <= v <= high)]
+    if bad:
+        raise ValueError(f"--param {name}: values must be {what}, got {bad[0]:g}")
     return Parameter(name, values)
 
 
