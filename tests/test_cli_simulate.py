@@ -38,6 +38,15 @@ def test_the_printed_runs_integrator_error_is_in_the_budget(capsys, extra, low, 
         sum(v for v in out["error_budget"].values() if v is not None), rel=1e-12)
 
 
+def test_a_text_answer_that_misses_its_tolerance_says_why(capsys):
+    # the simplified model is 5e-5 m from the full one on this slew, above the 1e-6 m default:
+    # the text output names the largest part of the budget and what to change
+    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20"]) == 0
+    last = capsys.readouterr().out.strip().splitlines()[-1]
+    assert last.startswith("NOT MET: total estimated error") and "axial_field" in last
+    assert "--full" in last
+
+
 def test_an_unmeasurable_integrator_share_is_said(capsys):
     # 777 samples share 9 times with the selector's 1001: not enough for a maximum
     assert main(["simulate", "torque", "--model", "foam", "--samples", "777", "--t-end", "20",

@@ -123,7 +123,26 @@ def _simulate(args: argparse.Namespace) -> str:
     lines += [f"  {key:<26} {value}" for key, value in summary.items()
               if key not in ("model_record", "error_budget", "warnings")]
     lines += [f"warning: {text}" for text in summary["warnings"]]
+    if not summary["met"]:
+        lines.append(_not_met(summary))
     return "\n".join(lines)
+
+
+def _not_met(summary: dict) -> str:
+    """One line: by how much the answer misses its tolerance, and what to change."""
+    parts = {k: v for k, v in summary["error_budget"].items() if v is not None}
+    largest = max(parts, key=parts.get) if parts else None
+    advice = {"axial_field": "the simplified model leaves out the axial field: --full",
+              "discretization": "too few modes: drop --modes (or give more)",
+              "integrator": "the integrator asked for: --integrator auto"}.get(largest, "")
+    total = summary["total_estimated_error"]
+    units = summary["error_units"]
+    text = (f"NOT MET: total estimated error {total:.1e} > tolerance "
+            f"{summary['tolerance']:.1e} ({units})" if total is not None else
+            "NOT MET: the error could not be estimated")
+    if largest is not None:
+        text += f"; largest part: {largest} {parts[largest]:.1e}"
+    return text + (f" ({advice})" if advice else "")
 
 
 def register(sub: argparse._SubParsersAction) -> None:
