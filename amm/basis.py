@@ -26,6 +26,7 @@ same way (``∫_0^L φ² dx = L``).
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -59,7 +60,13 @@ def cantilever_roots(count: int) -> np.ndarray:
     >>> cantilever_roots(3).round(4).tolist()
     [1.8751, 4.6941, 7.8548]
     """
-    count = check_modes(count)
+    return _roots(check_modes(count)).copy()
+
+
+@functools.lru_cache(maxsize=64)
+def _roots(count: int) -> np.ndarray:
+    """The Newton solve of :func:`cantilever_roots`, kept per count: every shape evaluation of
+    an assembly asks for the same roots (read-only; callers get a copy)."""
     roots = np.empty(count)
     eps = float(np.finfo(float).eps)  # looked up once: ~15 ms per assembly inside the loop
     for index in range(count):
@@ -74,6 +81,7 @@ def cantilever_roots(count: int) -> np.ndarray:
         else:  # pragma: no cover - Newton converges quadratically from the asymptote
             raise RuntimeError(f"Newton iteration for root {index + 1} did not converge")
         roots[index] = beta
+    roots.flags.writeable = False
     return roots
 
 
