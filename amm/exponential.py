@@ -203,11 +203,17 @@ def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
                       damping=damping if damped_block is not None else None)
 
 
-@_lean(nb.void(_F, _F, _F, _VEC))
-def _coefficients(s, cos_s, sin_s, c):
+@_lean(nb.void(_F, _F, _F, _F, _VEC))
+def _coefficients(s, cos_s, sin_s, rho, c):
     """c[m] = Σ_p (−s²)^p / (2p + m)!, m = 0…5: φ_j(τL) = c_j I + c_{j+1} τL for L the
     oscillator block [[0, 1], [−ω², 0]] and s = ωτ; ``cos_s``, ``sin_s`` = cos s, sin s
-    (computed by the caller, who derives them for several τ from one pair)."""
+    (computed by the caller, who derives them for several τ from one pair).
+
+    ``rho`` scales the free oscillation (c0 = cos s and c1 = sin s / s times ρ, the recursion
+    c_(m+2) = (1/m! − c_m)/s² kept): ρ = 1 is the exact solution, ρ = 0 the polynomial
+    particular solution of the oscillator forced by the step's interpolated load (the mode's
+    slow manifold). ρ < 1 is for s ≥ ½ only, where the closed form has no cancellation.
+    """
     if s < _SERIES_BELOW:
         # s² < 1/4: eight terms reach round-off (the ninth is < 0.25⁸/16! ~ 7e-19)
         x = -s * s
@@ -217,25 +223,11 @@ def _coefficients(s, cos_s, sin_s, c):
                 acc = 1.0 + x * _SERIES_RATIO[m, p - 1] * acc
             c[m] = acc / _FACTORIAL[m]
         return
-    s2 = s * s
-    c[0] = cos_s
-    c[1] = sin_s / s
+    inverse = 1.0 / (s * s)
+    c[0] = rho * cos_s
+    c[1] = rho * sin_s / s
     for m in range(4):
-        c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
-
-
-@_lean(nb.void(_F, _F, _VEC))
-def _damp(s, rho, c):
-    """Scale the free oscillation in the coefficients of :func:`_coefficients` by ρ
-    (c0 = cos s and c1 = sin s / s times ρ, the recursion c_(m+2) = (1/m! − c_m)/s² kept):
-    ρ = 0 gives the polynomial particular solution of the oscillator forced by the step's
-    interpolated load (the mode's slow manifold), ρ = 1 the exact solution. For s ≥ ½ only
-    (no cancellation)."""
-    s2 = s * s
-    c[0] *= rho
-    c[1] *= rho
-    for m in range(4):
-        c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) / s2
+        c[m + 2] = (1.0 / _FACTORIAL[m] - c[m]) * inverse
 
 
 def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
@@ -248,9 +240,7 @@ def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
 
 @jit(nb.void(_F, _F, _VEC), refcounts=False)
 def _call_coefficients(s, rho, c):
-    _coefficients(s, math.cos(s), math.sin(s), c)
-    if rho != 1.0:
-        _damp(s, rho, c)
+    _coefficients(s, math.cos(s), math.sin(s), rho, c)
 
 
 @_lean(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC, _MAT))
@@ -260,13 +250,12 @@ def _step_coefficients(h, theta, omega, phi, prop, c, damping, trig):
     θ^(j+1) φ_(j+1)(θhL); ``prop`` = (c0, θh c1, μθh c1) of the propagator E(θh); ``c`` is
     scratch of six; ``trig`` = (cos ωθh, sin ωθh, ρ) per mode. A mode with ``damping``
     ζ > 0 in a step with ωh ≥ 1 has its free oscillation damped by ρ = exp(−ζωθh)
-    (:func:`_damp`; θ ≥ ½ there)."""
+    (:func:`_coefficients`; θ ≥ ½ there)."""
     tau = theta * h
     for k in range(omega.size):
         s = omega[k] * tau
-        _coefficients(s, trig[0, k], trig[1, k], c)
-        if damping[k] > 0.0 and omega[k] * h >= DAMP_ABOVE:
-            _damp(s, trig[2, k], c)
+        rho = trig[2, k] if damping[k] > 0.0 and omega[k] * h >= DAMP_ABOVE else 1.0
+        _coefficients(s, trig[0, k], trig[1, k], rho, c)
         power = theta
         for j in range(phi.shape[0] // 2):
             phi[2 * j, k] = power * tau * c[j + 2]
