@@ -370,3 +370,14 @@ def test_a_sweep_with_failed_cases_writes_its_table_and_exits_1(tmp_path, capsys
     summary = json.loads((out / "summary.json").read_text())
     assert summary["statuses"] == {"error": 1, "ok": 1}
     assert (out / "results.csv").is_file()
+
+
+def test_case_ranges_are_the_single_commands_limits():
+    # grid.py writes the limits out (importing the CLI or fem_beam there would invert the
+    # layering or load scikit-fem for an amm sweep): they must stay the commands' own
+    import fem_beam.operators
+    from compare.cli.common import MAX_MODES
+    from compare.sweeps.grid import _CASE_RANGES
+
+    assert _CASE_RANGES["modes"][:2] == (1, MAX_MODES)
+    assert _CASE_RANGES["elements"][:2] == (1, fem_beam.operators.MAX_ELEMENTS)
