@@ -19,11 +19,16 @@ from . import compiled, kernels
 from .maneuvers import Maneuver
 from .reference import integrate_reference, numpy_rhs
 
-__all__ = ["DIVERGENCE_MULTIPLE", "STATUS_BUDGET", "run_compiled", "run_scipy"]
+__all__ = ["DIVERGENCE_MULTIPLE", "SMALL_DEFLECTION_LIMIT", "STATUS_BUDGET", "run_compiled",
+           "run_scipy"]
 
 DIVERGENCE_MULTIPLE = 100.0
 """A run is stopped as diverged once the tip deflection exceeds this multiple of L: far beyond
 anything physical (the model assumes small deflection), yet well before overflow."""
+
+SMALL_DEFLECTION_LIMIT = 0.3
+"""Tip deflection, as a fraction of L, beyond which the linear-strain (small-deflection) beam
+theory of both models is no longer a description of the beam."""
 
 STATUS_BUDGET = -1  # the run's step budget is used up (decided here, between chunks)
 _STATUS = {compiled.STATUS_OK: "ok", compiled.STATUS_BOUND: "diverged",
@@ -48,6 +53,21 @@ def _reason(status: int, t_stop: float, bound: float, max_steps: int) -> str | N
     if status == STATUS_BUDGET:
         return f"step budget of {max_steps} steps exhausted at t = {t_stop:.6g} s"
     return None
+
+
+def _beyond_theory(y_out: np.ndarray, prepared, bound: float) -> str:
+    """Why a failed run may have failed: its tip had left small-deflection theory (empty when
+    it had not). A step collapse there is the model's, not the maneuver's, so say so."""
+    length = bound / DIVERGENCE_MULTIPLE
+    size = prepared.tip_check.size
+    if y_out.shape[0] == 0:
+        return ""
+    peak = float(np.max(np.abs(y_out[:, prepared.i2:prepared.i2 + size] @ prepared.tip_check)))
+    if not peak > SMALL_DEFLECTION_LIMIT * length:
+        return ""
+    return (f"; by then the tip had reached {peak:.3g} m ({peak / length:.2g} L), beyond "
+            f"small-deflection beam theory ({SMALL_DEFLECTION_LIMIT:g} L): the models do not "
+            "describe this maneuver")
 
 
 def _chunk_steps(n_state: int) -> int:
@@ -159,8 +179,11 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
                 stop_time = t_stop
             break
     y_out = np.vstack(rows) if rows else np.zeros((0, prepared.n_state))
+    reason = _reason(status, t_stop, bound, max_steps)
+    if _STATUS[status] == "failed":
+        reason += _beyond_theory(y_out, prepared, bound)
     return (y_out, len(y_out), _STATUS[status], t_stop, (steps, rejected, evaluations),
-            _reason(status, t_stop, bound, max_steps), stop_time)
+            reason, stop_time)
 
 
 def run_scipy(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed,

@@ -61,6 +61,26 @@ def test_the_scipy_reference_has_a_step_budget_too():
     assert run.t_s.size >= 1 and np.all(np.isfinite(run.tip_deflection_m))
 
 
+@pytest.mark.parametrize("method", ["exponential", "compiled"])
+def test_a_run_failing_past_small_deflection_theory_says_so(method):
+    # 2e4 N·m swings the 10 m beam's tip through ~18 m before the full model's step collapses
+    # (t ≈ 0.93 s): the reason must say the tip had left the theory, with the deflection
+    run = simulate(PAPER_SATELLITE, TorqueSlew(2e4, 15.0), "foam", 2.0, full=True, modes=2,
+                   method=method)
+    assert run.status == "failed" and run.stop_reason.startswith("step size collapsed")
+    peak = float(np.max(np.abs(run.tip_deflection_m)))
+    assert peak > 0.3 * PAPER_SATELLITE.length
+    assert f"the tip had reached {peak:.3g} m" in run.stop_reason
+    assert "beyond small-deflection beam theory (0.3 L)" in run.stop_reason
+
+
+def test_a_failure_within_small_deflection_theory_gives_only_its_reason():
+    run = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 40.0, max_steps=1000)
+    assert run.status == "failed"
+    assert run.stop_reason.startswith("step budget of 1000 steps exhausted")
+    assert "small-deflection" not in run.stop_reason
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("run", [
     ["--integrator", "compiled", "--modes", "40", "--t-end", "1000"],

@@ -9,17 +9,13 @@ from matplotlib.figure import Figure
 
 import amm
 from amm.maneuvers import SpinUp, TorqueSlew
+from amm.runs import SMALL_DEFLECTION_LIMIT
 from amm.simulation import Trajectory, simulate
 from compare.output.files import write_csv
 from compare.output.plots import save_figure
 
 __all__ = ["run", "trajectory_rows", "response_figure", "write_trajectory_csv",
            "deflection_warnings", "SMALL_DEFLECTION_LIMIT"]
-
-SMALL_DEFLECTION_LIMIT = 0.3
-"""Tip deflection, as a fraction of L, beyond which the linear-strain (small-deflection)
-beam theory of both models is no longer a description of the beam."""
-
 
 def deflection_warnings(trajectory: Trajectory, length_m: float) -> list[str]:
     """Warnings for a run whose tip leaves small-deflection theory (|v(L)| > 0.3 L)."""
