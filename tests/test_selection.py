@@ -103,6 +103,20 @@ def test_explicit_model_wins_and_is_still_estimated():
     assert 1e-4 < answer.estimated_error < 1e-2
 
 
+@pytest.mark.parametrize("elements, count", [(1, 1), (1, 2), (3, 5), (5, 3), (7, 4)])
+def test_an_explicit_coarse_or_odd_mesh_is_estimated_not_compared_with_itself(elements,
+                                                                              count):
+    # NE = 1 was once "checked" against max(NE // 2, 1) = 1 itself: round-off reported as the
+    # error of a mesh 56 % off; ⌊NE/2⌋ with fewer than `count` modes refused the request; and an
+    # odd NE divided by 15 as if halved exactly. The estimate must bracket the true error.
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [1.0], count, 1e-6,
+                             elements=elements, full=False)
+    assert answer.model.route == "fe" and answer.model.size == elements
+    true = true_error(answer, fe_reference(PAPER_SCENE, "in", "foam", 1.0, count))
+    assert true > 1e-4  # so coarse that round-off cannot pass for the estimate
+    assert true / 3 <= answer.estimated_error <= 3 * true
+
+
 def test_unreachable_tolerance_is_refused_with_the_reason():
     with pytest.raises(SelectionError, match="has no hub degree of freedom"):
         select_spectrum(replace(PAPER_SCENE, tip_mass=2 * PAPER_SCENE.beam_mass), "out",

@@ -155,10 +155,23 @@ def _fe_select(scene, plane, model, speeds, count, rtol, full):
 
 
 def _fe_estimate(scene, plane, model, speeds, count, elements, full):
-    """Richardson estimate of an explicit mesh: (coarse − fine)/15 with half the elements."""
-    results, fine = fe_spectrum(scene, plane, model, speeds, count, elements, full)
-    _, coarse = fe_spectrum(scene, plane, model, speeds, count, max(elements // 2, 1), full)
-    return results, max(relative_gap(coarse, fine, _scale(scene)) / 15.0, ROUNDOFF_FLOOR)
+    """Richardson estimate (eigenvalue error ∝ h⁴) of the mesh of ``elements`` elements.
+
+    Against the mesh of ⌊NE/2⌋ elements, r = NE/⌊NE/2⌋ ≥ 2: error ≈ (coarse − fine)/(r⁴ − 1).
+    A mesh too coarse to halve — NE = 1, or ⌊NE/2⌋ elements holding fewer than ``count``
+    bending modes (2 per element) — is checked against 2·NE instead: its own error is then
+    ≈ (coarse − fine)·16/15. Comparing a mesh with itself would report round-off as the error.
+    """
+    results, lam = fe_spectrum(scene, plane, model, speeds, count, elements, full)
+    half = elements // 2
+    if half >= 1 and 2 * half >= count:
+        _, coarse = fe_spectrum(scene, plane, model, speeds, count, half, full)
+        ratio = elements / half
+        estimate = relative_gap(coarse, lam, _scale(scene)) / (ratio**4 - 1.0)
+    else:
+        _, fine = fe_spectrum(scene, plane, model, speeds, count, 2 * elements, full)
+        estimate = relative_gap(lam, fine, _scale(scene)) * 16.0 / 15.0
+    return results, max(estimate, ROUNDOFF_FLOOR)
 
 
 def _value(results, speeds, plane, hub, model, count) -> dict:
