@@ -132,6 +132,19 @@ def test_tlam_critical_speed_is_the_first_cantilever_frequency():
         "critical_speed_rad_s"] is None
 
 
+@pytest.mark.parametrize("elements", [1, 5, 7])
+def test_an_explicit_coarse_mesh_critical_speed_is_estimated(elements):
+    # NE = 1 once failed with "elements must be in [1, 12000], got 0" (its half mesh), and an
+    # odd NE was divided by 15 as if halved exactly; the exact TLAM value is the first
+    # cantilever frequency. Measured estimate/true: 0.96, 0.91, 0.96.
+    exact = 1.8751040687119611**2 * np.sqrt(PAPER_SCENE.bending_stiffness
+                                            / (PAPER_SCENE.mass_per_length * 10.0**4))
+    answer = select_critical_speed(PAPER_SCENE, "in", "tlam", 1e-6, elements=elements)
+    true = abs(answer.value["critical_speed_rad_s"] / exact - 1)
+    assert answer.model.size == elements and true > 1e-6
+    assert true / 2 <= answer.estimated_error <= 2 * true
+
+
 SMALL = """[beam]
 length = 10.0
 area = 7.3025e-5

@@ -49,6 +49,17 @@ def _gap(a: float | None, b: float | None) -> float:
     return abs(a - b) / abs(b)
 
 
+def _fe_estimate(scene, plane, model, ne: int, full) -> tuple[float, float]:
+    """The critical speed on NE elements and its Richardson estimate (error ∝ h⁴): against
+    ⌊NE/2⌋ elements, divided by r⁴ − 1 with r = NE/⌊NE/2⌋; a single element, which cannot be
+    halved, against two (16/15 of the difference)."""
+    value = _fe(scene, plane, model, ne, full)
+    if ne >= 2:
+        ratio = ne / (ne // 2)
+        return value, _gap(_fe(scene, plane, model, ne // 2, full), value) / (ratio**4 - 1.0)
+    return value, _gap(value, _fe(scene, plane, model, 2 * ne, full)) * 16.0 / 15.0
+
+
 def select_critical_speed(scene: Scene, plane: str, model: str, rtol: float, *,
                           route: str | None = None, modes: int | None = None,
                           elements: int | None = None, full: bool = False) -> Answer:
@@ -108,9 +119,7 @@ def select_critical_speed(scene: Scene, plane: str, model: str, rtol: float, *,
         try:
             ne = elements or 16
             while True:
-                value = _fe(scene, plane, model, ne, full)
-                coarse = _fe(scene, plane, model, ne // 2, full)
-                estimate = _gap(coarse, value) / 15.0
+                value, estimate = _fe_estimate(scene, plane, model, ne, full)
                 if elements is not None or estimate <= max(SAFETY * rtol, ROUNDOFF_FLOOR):
                     chosen = ("fe", ne, value, estimate)
                     break
