@@ -146,7 +146,8 @@ def select_critical_speed(scene: Scene, plane: str, model: str, rtol: float, *,
         basis="clamped-free cantilever modes" if route_used == "amm" else
         "cubic Hermite elements", full=full, planes=(plane,), dofs=(f"bending {plane}-plane",),
         left_out=left_out,
-        estimator="n against 2n" if route_used == "amm" else "Richardson in NE against NE/2",
+        estimator="n against 2n" if route_used == "amm" else
+        f"Richardson in NE against {'NE/2' if size >= 2 else '2 NE'} (h^4)",
         cost_s=time.perf_counter() - start,
         explicit=modes is not None or elements is not None, notes=tuple(reasons))
     return Answer(kind="critical-speed",

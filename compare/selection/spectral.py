@@ -351,7 +351,9 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     route_used, size, estimate, results = chosen
     estimator = (f"n against 2n = {2 * size} (nested Rayleigh-Ritz bases, same assembly)"
                  if route_used == "amm" else
-                 "Richardson in NE against NE/2 (h^4), relative error of sqrt|omega^2|")
+                 "Richardson in NE against "
+                 + ("NE/2" if size >= 2 and 2 * (size // 2) >= count else "2 NE")
+                 + " (h^4), relative error of sqrt|omega^2|")
     record = ModelRecord(
         route=route_used, size=size,
         basis=("clamped-free cantilever modes" + (" + clamped-free rod modes" if wants_full
