@@ -216,3 +216,48 @@ def test_tip_mass_enters_the_fe_hub_row():
     # first mode alone would be off by percent
     assert np.all(gaps[1] < gaps[0]) and np.all(gaps[2] < gaps[1])
     assert gaps[2][0] < 1e-6 and gaps[2].max() < 5e-4
+
+
+@pytest.mark.parametrize("full", [False, True], ids=["simplified", "full"])
+@pytest.mark.parametrize("model, omega", [("foam", 1.0), ("foam", 5.0), ("tlam", 3.0)])
+@pytest.mark.parametrize("modes", [3, 5])
+def test_each_amm_pole_carries_an_estimate_that_brackets_its_error(full, model, omega, modes):
+    # truth: the same plant on 40 modes per field (measured estimate/true 0.90–1.00). The full
+    # model's axial modes are matched by frequency: by rank, n = 10 puts bending modes 6–10
+    # where n = 5 has its axial ones, and the estimate once read 14 for an exact rod mode.
+    from compare.plant.plant import relative_errors
+
+    plant = linearize_amm(SAT, omega, model, modes=modes, full=full)
+    reference = linearize_amm(SAT, omega, model, modes=40, full=full)
+    true = np.array(relative_errors(plant.elastic_eigenvalues_rad2_s2,
+                                    reference.elastic_eigenvalues_rad2_s2, nearest=full))
+    estimate = np.array(plant.eigenvalue_errors)
+    assert estimate.size == plant.modes
+    resolved = true > 1e-10  # the exact rod modes: both at round-off
+    assert np.all(estimate[resolved] <= 2 * true[resolved])
+    assert np.all(estimate[resolved] >= true[resolved] / 2)
+    assert np.all(estimate[~resolved] <= 1e-10)
+    assert f"{max(estimate):.1e}" in plant.accuracy
+
+
+@pytest.mark.parametrize("elements", [1, 2, 5, 16])
+def test_each_fe_pole_carries_a_richardson_estimate(elements):
+    # truth: NE = 200; NE = 1 cannot be halved and is checked against 2 elements
+    from compare.plant.plant import relative_errors
+
+    modes = min(5, 2 * elements)
+    plant = linearize_fe(BEAM, SAT.hub_inertia, 1.0, "foam", modes=modes, elements=elements)
+    reference = linearize_fe(BEAM, SAT.hub_inertia, 1.0, "foam", modes=5, elements=200)
+    true = np.array(relative_errors(plant.elastic_eigenvalues_rad2_s2,
+                                    reference.elastic_eigenvalues_rad2_s2))
+    estimate = np.array(plant.eigenvalue_errors)
+    assert np.all(estimate <= 2 * true) and np.all(estimate >= true / 2)
+
+
+def test_plant_files_hold_the_pole_estimates(tmp_path):
+    plant = linearize_amm(SAT, 1.0, "foam", modes=4)
+    path = write_plant(plant, tmp_path / "p.json")
+    data = json.loads(path.read_text())
+    assert data["eigenvalue_errors_rel"] == list(plant.eigenvalue_errors)
+    meta = json.loads(str(read_npz(write_plant(plant, tmp_path / "p.npz"))["metadata"]))
+    assert meta["eigenvalue_errors_rel"] == list(plant.eigenvalue_errors)

@@ -27,12 +27,13 @@ def _summary(plant, path) -> str:
                                                      strict=True)),
              plant.verdict,
              f"accuracy: {plant.accuracy}",
-             f"{'mode':>4}  {'omega^2 (rad^2/s^2)':>20}  {'f (Hz)':>12}  {'zeta':>6}"]
-    for k, (lam, f, z) in enumerate(zip(plant.elastic_eigenvalues_rad2_s2,
-                                        plant.elastic_frequencies_hz, plant.damping,
-                                        strict=True), start=1):
+             f"{'mode':>4}  {'omega^2 (rad^2/s^2)':>20}  {'f (Hz)':>12}  {'zeta':>6}  "
+             f"{'est. rel. error':>15}"]
+    for k, (lam, f, z, e) in enumerate(zip(plant.elastic_eigenvalues_rad2_s2,
+                                           plant.elastic_frequencies_hz, plant.damping,
+                                           plant.eigenvalue_errors, strict=True), start=1):
         freq = f"{f:12.6g}" if f is not None else f"{'divergent':>12}"
-        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}")
+        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}  {e:15.1e}")
     gains = ", ".join(f"{k} {'unbounded' if v is None else f'{v:.6g}'}"
                       for k, v in plant.dc_gain().items())
     lines.append(f"DC gain per N*m, rigid-body mode removed: {gains}")

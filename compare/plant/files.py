@@ -40,6 +40,7 @@ def _metadata(plant: Plant) -> dict:
         "elements": plant.elements,
         "damping": list(plant.damping),
         "elastic_eigenvalues_rad2_s2": list(plant.elastic_eigenvalues_rad2_s2),
+        "eigenvalue_errors_rel": list(plant.eigenvalue_errors),
         "stable": plant.stable,
         "growth_rate_1_s": plant.growth_rate_1_s,
         "verdict": plant.verdict,

@@ -15,7 +15,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from compare.selection.records import ROUNDOFF_FLOOR
+
 __all__ = ["Plant", "OUTPUTS", "DEFAULT_OUTPUTS", "linearize_amm", "linearize_fe",
+           "relative_errors", "richer_assumed_modes",
            "check_outputs", "check_damping"]
 
 OUTPUTS: dict[str, str] = {
@@ -76,8 +79,11 @@ class Plant:
         Largest positive real part (1/s) when unstable, else None.
     verdict : str
         One line: stable, or unstable with the kind (divergence, TLAM or not) and growth rate.
+    eigenvalue_errors : tuple of float
+        Estimated relative error of each elastic √|ω_k²|, from the same plant on a richer
+        model (AMM: more assumed modes; FE: Richardson against a coarser or finer mesh).
     accuracy : str
-        What limits the accuracy of the numbers (truncation, mesh).
+        What limits the accuracy of the numbers (truncation, mesh), with the worst estimate.
     """
 
     A: np.ndarray
@@ -104,6 +110,7 @@ class Plant:
     stable: bool
     growth_rate_1_s: float | None
     verdict: str
+    eigenvalue_errors: tuple[float, ...]
     accuracy: str
 
     @property
@@ -204,8 +211,39 @@ def _verdict(poles: np.ndarray, eigenvalues: np.ndarray, model: str
     return False, growth, f"UNSTABLE: flutter, growth rate {growth:.6g} 1/s"
 
 
+def relative_errors(values, reference, divisor: float = 1.0,
+                    nearest: bool = False) -> tuple[float, ...]:
+    """|√|a| − √|b|| / √|b| mode by mode, divided by ``divisor``: a plant's error estimate
+    against a richer one.
+
+    Ranks are matched (mode k against the reference's mode k), which is right for nested
+    bases of one field. With ``nearest`` each mode is matched to the reference's closest
+    √|ω²| instead: the full model interleaves bending and axial modes, and a richer basis
+    adds bending modes below the axial ones, so rank k is a different mode there.
+    """
+    values = np.asarray(values, float)
+    reference = np.asarray(reference, float)
+    if nearest:
+        roots = np.sqrt(np.abs(reference))
+        reference = reference[[int(np.argmin(np.abs(roots - math.sqrt(abs(v)))))
+                               for v in values]]
+    else:
+        reference = reference[:values.size]
+    a, b = np.sqrt(np.abs(values)), np.sqrt(np.abs(reference))
+    flipped = np.sign(values) != np.sign(reference)
+    gap = np.abs(a - b) / np.maximum(b, np.finfo(float).tiny) / divisor
+    # no estimate below the eigen-solvers' round-off is claimed; a mode that changes between
+    # stable and divergent is wrong in kind, not in digits
+    return tuple(float(g) for g in np.where(flipped, np.inf, np.maximum(gap, ROUNDOFF_FLOOR)))
+
+
+def _worst(errors: tuple[float, ...]) -> str:
+    k = int(np.argmax(errors))
+    return f"worst estimated relative error of √|ω²| {errors[k]:.1e} (mode {k + 1})"
+
+
 def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, elements,
-           accuracy) -> Plant:
+           errors, accuracy) -> Plant:
     order = space.A.shape[0] // 2
     elastic = order - 1
     state = ("rigid",) + tuple(f"mode_{k}" for k in range(1, elastic + 1))
@@ -222,7 +260,7 @@ def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, 
         damping=tuple(float(z) for z in space.damping),
         elastic_eigenvalues_rad2_s2=tuple(float(v) for v in space.eigenvalues_rad2_s2),
         poles=_frozen(poles, dtype=complex), stable=stable, growth_rate_1_s=growth,
-        verdict=verdict, accuracy=accuracy)
+        verdict=verdict, eigenvalue_errors=tuple(errors), accuracy=accuracy)
 
 
 def _frozen(array: np.ndarray, dtype: type = float) -> np.ndarray:
@@ -286,12 +324,26 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
     matrices = amm.modal_matrices(satellite, modes, axial=full)
     system = amm_system(matrices, omega, model, full, names)
     elastic = (2 if full else 1) * matrices.modes
-    space = modal_state_space(system, None, check_damping(damping, elastic))
+    zeta = check_damping(damping, elastic)
+    space = modal_state_space(system, None, zeta)
+    # the same plant on a richer basis (nested: its modes contain these) bounds the truncation
+    richer = richer_assumed_modes(matrices.modes)
+    reference = modal_state_space(
+        amm_system(amm.modal_matrices(satellite, richer, axial=full), omega, model, full,
+                   names), None, np.zeros((2 if full else 1) * richer)).eigenvalues_rad2_s2
+    errors = relative_errors(space.eigenvalues_rad2_s2, reference, nearest=full)
     return _plant(space, outputs=names, omega0=omega, route="amm", model=model,
                   plane=satellite.plane, full=full, assumed_modes=matrices.modes,
-                  elements=None,
-                  accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field: "
-                            "the highest modes of the state are the least accurate"))
+                  elements=None, errors=errors,
+                  accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
+                            f"checked against n = {richer}: {_worst(errors)}; the highest "
+                            "modes of the state are the least accurate"))
+
+
+def richer_assumed_modes(n: int) -> int:
+    """The basis an n-mode plant is checked against: 2n, at most n + 50 (the spectral
+    selector's check; the cap keeps a 200-mode plant's check affordable)."""
+    return min(2 * n, n + 50)
 
 
 def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str = "foam", *,
@@ -345,8 +397,19 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     ops = fem_beam.assemble(beam, elements)
     system = fe_system(ops, float(hub_inertia_kg_m2), omega, model, names)
     space = modal_state_space(system, int(modes), check_damping(damping, int(modes)))
+    # Richardson (eigenvalues ~h⁴) against ⌊NE/2⌋ elements, r = NE/⌊NE/2⌋; a mesh whose half
+    # cannot hold the kept modes against 2 NE (docs/guide/accuracy.md)
+    half = ops.elements // 2
+    other = half if half >= 1 and 2 * half >= modes else 2 * ops.elements
+    lam = modal_state_space(fe_system(fem_beam.assemble(beam, other), float(hub_inertia_kg_m2),
+                                      omega, model, names), int(modes),
+                            np.zeros(int(modes))).eigenvalues_rad2_s2
+    divisor = (ops.elements / other) ** 4 - 1.0 if other < ops.elements else 15.0 / 16.0
+    errors = relative_errors(space.eigenvalues_rad2_s2, lam, divisor)
     return _plant(space, outputs=names, omega0=omega, route="fe", model=model,
                   plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
-                  accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, eigenvalues ~h⁴); "
-                            f"modal truncation to {modes} elastic modes: the response above "
-                            "the highest kept frequency is missing"))
+                  errors=errors,
+                  accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, eigenvalues ~h⁴, "
+                            f"Richardson against NE = {other}): {_worst(errors)}; modal "
+                            f"truncation to {modes} elastic modes: the response above the "
+                            "highest kept frequency is missing"))
