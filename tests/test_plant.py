@@ -261,3 +261,19 @@ def test_plant_files_hold_the_pole_estimates(tmp_path):
     assert data["eigenvalue_errors_rel"] == list(plant.eigenvalue_errors)
     meta = json.loads(str(read_npz(write_plant(plant, tmp_path / "p.npz"))["metadata"]))
     assert meta["eigenvalue_errors_rel"] == list(plant.eigenvalue_errors)
+
+
+@pytest.mark.parametrize("suffix", [".json", ".npz", ".mat"])
+def test_a_pole_whose_stability_the_richer_model_contradicts_is_unresolved(tmp_path, suffix):
+    # one element puts the TLAM critical speed at 1.8922 rad/s, two at 1.8842: at 1.888 the
+    # plant is stable and its check divergent. The JSON writer once raised on the inf.
+    plant = linearize_fe(BEAM, SAT.hub_inertia, 1.888, "tlam", modes=1, elements=1)
+    assert plant.stable and plant.eigenvalue_errors == (math.inf,)
+    assert "mode 1 is stable on one model and divergent on the other" in plant.accuracy
+    path = write_plant(plant, tmp_path / f"p{suffix}")
+    if suffix == ".json":
+        assert json.loads(path.read_text())["eigenvalue_errors_rel"] == [None]
+    elif suffix == ".npz":
+        assert json.loads(str(read_npz(path)["metadata"]))["eigenvalue_errors_rel"] == [None]
+    else:
+        assert np.isinf(scipy.io.loadmat(path)["eigenvalue_errors_rel"]).all()

@@ -33,7 +33,8 @@ def _summary(plant, path) -> str:
                                            plant.elastic_frequencies_hz, plant.damping,
                                            plant.eigenvalue_errors, strict=True), start=1):
         freq = f"{f:12.6g}" if f is not None else f"{'divergent':>12}"
-        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}  {e:15.1e}")
+        error = f"{e:15.1e}" if e != float("inf") else f"{'unresolved':>15}"
+        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}  {error}")
     gains = ", ".join(f"{k} {'unbounded' if v is None else f'{v:.6g}'}"
                       for k, v in plant.dc_gain().items())
     lines.append(f"DC gain per N*m, rigid-body mode removed: {gains}")

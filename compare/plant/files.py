@@ -6,6 +6,7 @@ metadata (Ω0, route, model, verdict). Files are written atomically: a failure l
 
 from __future__ import annotations
 
+import math
 import os
 from pathlib import Path
 
@@ -40,7 +41,9 @@ def _metadata(plant: Plant) -> dict:
         "elements": plant.elements,
         "damping": list(plant.damping),
         "elastic_eigenvalues_rad2_s2": list(plant.elastic_eigenvalues_rad2_s2),
-        "eigenvalue_errors_rel": list(plant.eigenvalue_errors),
+        # null (JSON) for a mode whose stability the richer model contradicts
+        "eigenvalue_errors_rel": [e if math.isfinite(e) else None
+                                  for e in plant.eigenvalue_errors],
         "stable": plant.stable,
         "growth_rate_1_s": plant.growth_rate_1_s,
         "verdict": plant.verdict,
@@ -96,6 +99,7 @@ def write_plant(plant: Plant, path: str | os.PathLike) -> Path:
             meta = _metadata(plant)
             meta.pop("dc_gain_rigid_mode_removed")
             meta = {k: ("" if v is None else v) for k, v in meta.items()}
+            meta["eigenvalue_errors_rel"] = list(plant.eigenvalue_errors)  # MATLAB has Inf
             with open(tmp, "wb") as handle:
                 scipy.io.savemat(handle, {"A": plant.A, "B": plant.B, "C": plant.C,
                                           "D": plant.D, **cells, **meta},

@@ -81,7 +81,8 @@ class Plant:
         One line: stable, or unstable with the kind (divergence, TLAM or not) and growth rate.
     eigenvalue_errors : tuple of float
         Estimated relative error of each elastic √|ω_k²|, from the same plant on a richer
-        model (AMM: more assumed modes; FE: Richardson against a coarser or finer mesh).
+        model (AMM: more assumed modes; FE: Richardson against a coarser or finer mesh); inf
+        for a mode whose ω² changes sign between the two (stability not resolved).
     accuracy : str
         What limits the accuracy of the numbers (truncation, mesh), with the worst estimate.
     """
@@ -239,6 +240,9 @@ def relative_errors(values, reference, divisor: float = 1.0,
 
 def _worst(errors: tuple[float, ...]) -> str:
     k = int(np.argmax(errors))
+    if math.isinf(errors[k]):
+        return (f"mode {k + 1} is stable on one model and divergent on the other: its "
+                "stability is not resolved")
     return f"worst estimated relative error of √|ω²| {errors[k]:.1e} (mode {k + 1})"
 
 
