@@ -101,3 +101,15 @@ def test_modes_vtu(tmp_path, capsys):
     path = tmp_path / "m.vtu"
     assert main(["modes", "--method", "fe", "--omega", "1", "--vtu", str(path)]) == 0
     assert path.exists() and "wrote 5 foam mode shapes" in capsys.readouterr().out
+
+
+def test_not_met_advice_names_the_largest_part_of_the_budget(capsys):
+    # one element misses by 7e-3 (discretization); the default mesh only by the axial field
+    assert main(["frequencies", "--model", "foam", "--omega", "1", "--elements", "1",
+                 "--count", "1"]) == 0
+    coarse = capsys.readouterr().out.strip().splitlines()[-1]
+    assert coarse.startswith("NOT MET") and "drop --elements" in coarse
+    assert "axial" not in coarse
+    assert main(["frequencies", "--model", "foam", "--omega", "1"]) == 0
+    default = capsys.readouterr().out.strip().splitlines()[-1]
+    assert default.startswith("NOT MET") and "leaves out the axial field: --full" in default

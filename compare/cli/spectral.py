@@ -81,10 +81,21 @@ def _accuracy_line(payload: dict) -> str:
             f"{record.get('n', record.get('NE'))}")
     if not payload["met"]:
         line += (f"\nNOT MET: total estimated error {payload['total_estimated_error']:.1e} > "
-                 f"{payload['tolerance']:.1e}" + (" (the simplified model leaves out the axial "
-                                                  "field: --full, or flexsat run)"
-                                                  if left else ""))
+                 f"{payload['tolerance']:.1e}" + _advice(payload["error_budget"],
+                                                        record["explicit"], record["route"]))
     return line
+
+
+def _advice(budget: dict, explicit: bool, route: str) -> str:
+    """What to change, for the largest part of a missed error budget ('' when unknown)."""
+    parts = {k: v for k, v in budget.items() if v is not None}
+    largest = max(parts, key=parts.get) if parts else None
+    if largest == "axial_field":
+        return " (the simplified model leaves out the axial field: --full, or flexsat run)"
+    if largest == "discretization" and explicit:
+        flag = "--modes" if route == "amm" else "--elements"
+        return f" (too coarse a model: drop {flag} and the tolerance chooses it, or give more)"
+    return ""
 
 
 def _critical(args: argparse.Namespace) -> str:
@@ -225,8 +236,9 @@ def _campbell(args: argparse.Namespace) -> str:
                      f"({'explicit' if answer.model.explicit else 'chosen'}): estimated error "
                      f"{answer.estimated_error:.1e} relative at the ends of the sweep "
                      f"(tolerance {answer.tolerance:.1e})"
-                     + ("" if answer.met else " NOT MET: give --rtol to refuse instead, or "
-                        "use the fe route"))
+                     + ("" if answer.met else " NOT MET" + _advice(
+                         {"discretization": answer.estimated_error, **answer.budget},
+                         answer.model.explicit, answer.model.route)))
     if data.neighbour_mac.min() < 0.9:
         step, mode = np.unravel_index(np.argmin(data.neighbour_mac), data.neighbour_mac.shape)
         lines.append(f"warning: mode tracking is ambiguous between {data.omega_rad_s[step]:.6g} "
