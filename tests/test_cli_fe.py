@@ -100,7 +100,23 @@ def test_campbell_csv_and_plot(tmp_path, capsys):
 def test_modes_vtu(tmp_path, capsys):
     path = tmp_path / "m.vtu"
     assert main(["modes", "--method", "fe", "--omega", "1", "--vtu", str(path)]) == 0
-    assert path.exists() and "wrote 5 foam mode shapes" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert path.exists() and "wrote 5 foam mode shapes" in out
+    # the shapes' frequencies with the estimate of the mesh they were written on
+    assert main(["frequencies", "--model", "foam", "--omega", "1", "--json"]) == 0
+    spectrum = json.loads(capsys.readouterr().out)
+    assert ", ".join(f"{f:.6g}" for f in spectrum["frequencies_hz"]) + " Hz" in out
+    assert (f"estimated error {spectrum['estimated_error']:.1e} (relative" in out
+            and f"NE = {spectrum['elements']}" in out)
+
+
+def test_modes_vtu_of_an_explicit_coarse_mesh_says_how_far_off_it_is(tmp_path, capsys):
+    path = tmp_path / "m.vtu"
+    assert main(["modes", "--omega", "1", "--elements", "2", "--count", "3", "--vtu",
+                 str(path)]) == 0
+    out = capsys.readouterr().out
+    assert path.exists() and "explicit model fe NE = 2" in out
+    assert "estimated error 2.4e-01" in out and "NOT MET" in out
 
 
 def test_not_met_advice_names_the_largest_part_of_the_budget(capsys):

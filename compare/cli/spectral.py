@@ -268,18 +268,26 @@ def _modes(args: argparse.Namespace) -> str:
     from compare.output.files import atomic_path, check_destinations
     from compare.routes import fe_payloads
     from compare.scenes.beam_scene import fe_beam
+    from compare.selection import commands
 
     check_destinations({"--vtu": args.vtu})
     check_route_sizes(args)
-    beam = fe_beam(_spin_checked(args, args.omega, "--omega"), args.plane)
+    scene = _spin_checked(args, args.omega, "--omega")
+    beam = fe_beam(scene, args.plane)
     if not str(args.vtu).endswith(".vtu"):
         raise UsageError(f"--vtu must name a .vtu file, got {str(args.vtu)!r}")
+    # the mesh the tolerance chooses (or the one given), with the estimate of its frequencies
+    spectrum = commands.frequencies_payload(scene, "fe", args.plane, args.model, args.omega,
+                                            args.count, rtol=_rtol(args), modes=None,
+                                            elements=args.elements, hub="prescribed",
+                                            full=args.full)
     with atomic_path(args.vtu) as tmp:
         payload = fe_payloads.write_modes(tmp, beam, args.omega, args.model, args.count,
-                                          args.elements, full=args.full)
+                                          spectrum["model_record"]["NE"], full=args.full)
     model = f"{args.model} full-model" if args.full else args.model
+    hz = ", ".join(f"{f:.6g}" for f in spectrum["frequencies_hz"])
     return (f"wrote {payload['count']} {model} mode shapes at {args.omega:g} rad/s to "
-            f"{args.vtu}")
+            f"{args.vtu}: {hz} Hz\n{_accuracy_line(spectrum)}")
 
 
 def _rtol_option(parser: argparse.ArgumentParser) -> None:
@@ -341,4 +349,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--count", type=int, default=5, metavar="K")
     p.add_argument("--vtu", required=True, metavar="FILE.vtu")
     full_option(p)
+    _rtol_option(p)
     p.set_defaults(run=_modes)
