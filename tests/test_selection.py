@@ -2,6 +2,7 @@
 its estimate is within a factor 10 of the true error, and only what is needed is built."""
 
 import json
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -93,6 +94,20 @@ def test_stubby_beam_needs_the_axial_field_and_gets_it():
     assert np.min(np.abs(np.array(simplified.value["frequencies_hz"][0]) - axial_hz)) \
         / axial_hz > 0.05
     assert analysis.rtol == 1e-4
+    # the note names the mode the simplified model lacks instead of calling the rank-wise
+    # gap (~1: the 3rd frequency is the axial mode's) a change of the frequencies
+    note = next(n for n in answer.model.notes if n.startswith("axial field included"))
+    lacks = re.search(r"the lowest at ([0-9.]+) Hz, 0 rad/s", note)
+    assert lacks and abs(float(lacks.group(1)) / axial_hz - 1) < 1e-3
+    moved = float(re.search(r"the modes both have move by ([0-9.e+-]+)", note).group(1))
+    assert moved < 1e-3  # at rest the Coriolis coupling is off: the bending modes stay put
+
+
+def test_the_paper_beam_axial_effect_is_a_shift_of_the_same_modes():
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [1.0], 5, 1e-6,
+                             full=False)
+    axial = next(x for x in answer.model.left_out if x.what == "axial field (full model)")
+    assert f"it changes the lowest 5 modes by {axial.effect:.1e}" in axial.justification
 
 
 def test_explicit_model_wins_and_is_still_estimated():

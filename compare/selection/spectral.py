@@ -315,7 +315,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     budget: dict = {}
     notes: list[str] = []
     if full is None and scene.axial_known:
-        effect = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
         if effect is None:
             notes.append("axial field effect could not be measured (assumed-mode route "
                          "refuses this structure); left out unbounded")
@@ -329,20 +329,18 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
                     f"{kind} plane {plane}: the axial field changes the answer by "
                     f"{effect:.1e} > rtol {rtol:g}, and no full model meets it ("
                     + "; ".join(reasons) + ")")
-            notes.append(f"axial field included: it changes the lowest {count} modes by "
-                         f"{effect:.1e} (simplified {first[0]} {first[1]} against full)")
+            notes.append(f"axial field included: {detail} (simplified {first[0]} "
+                         f"{first[1]} against full)")
         else:
             left_out.append(LeftOut("axial field (full model)", effect,
                                     f"measured: full against simplified, both with the chosen "
-                                    f"basis, changes the lowest {count} modes by {effect:.1e}"
-                                    f" <= {SAFETY:g} rtol"))
+                                    f"basis: {detail} <= {SAFETY:g} rtol"))
             budget["axial_field"] = effect
     elif full is False and scene.axial_known and measure_axial:
-        effect = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
         left_out.append(LeftOut("axial field (full model)", effect,
-                                "simplified model asked for; measured: full against "
-                                "simplified changes the lowest modes by "
-                                + ("an unknown amount" if effect is None else f"{effect:.1e}")))
+                                "simplified model asked for; measured, full against "
+                                "simplified: " + (detail or "an unknown amount")))
         if effect is not None:
             budget["axial_field"] = effect
     elif not scene.axial_known and not wants_full:
@@ -377,8 +375,9 @@ def _check_request(speeds, count) -> None:
         raise ValueError(f"count must be an integer >= 1, got {count!r}")
 
 
-def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> float | None:
-    """Relative change of the lowest ``count`` modes when the axial field is added.
+def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[float | None, str]:
+    """Relative change of the lowest ``count`` modes when the axial field is added, and what
+    it is in words (:func:`_axial_detail`; empty when it could not be measured).
 
     Measured with assumed modes on the chosen basis size (at least 8 modes so the rod basis
     resolves the low axial modes), full against simplified; for a sweep at its end speeds.
@@ -389,7 +388,38 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> float | No
     speeds = (speeds[0], speeds[-1]) if len(speeds) > 2 else speeds
     try:
         _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, False)
-        _, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
+        results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
     except ValueError:
-        return None
-    return relative_gap(simplified, full, _scale(scene))
+        return None, ""
+    effect = relative_gap(simplified, full, _scale(scene))
+    return effect, _axial_detail(simplified, [r.eigenvalues_rad2_s2 for r in results],
+                                 speeds, count, effect)
+
+
+def _axial_detail(simplified, full_all, speeds, count: int, effect: float) -> str:
+    """What the axial field does to the lowest ``count`` modes, in words.
+
+    The effect compares the k-th lowest frequencies, which is the error of the simplified
+    answer; but when the full model has an axial mode among its lowest ``count``, that number
+    is a different mode's frequency, not a shift. Each simplified mode is therefore matched to
+    the nearest unused full one (√|ω²|): full modes left over are modes the simplified model
+    lacks, and the matched pairs give the shift of the others.
+    """
+    extra, moved = [], 0.0
+    for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
+        roots = np.sqrt(np.abs(np.asarray(every, float)))
+        used: set[int] = set()
+        for value in lows:
+            root = math.sqrt(abs(value))
+            free = [j for j in range(roots.size) if j not in used]
+            j = min(free, key=lambda i: abs(roots[i] - root))
+            used.add(j)
+            moved = max(moved, abs(roots[j] - root) / max(roots[j], np.finfo(float).tiny))
+        extra += [(roots[j] / (2 * math.pi), omega) for j in range(min(count, roots.size))
+                  if j not in used]
+    if not extra:
+        return f"it changes the lowest {count} modes by {effect:.1e}"
+    hz, omega = min(extra)
+    return (f"the full model's lowest {count} modes include axial ones the simplified model "
+            f"lacks (the lowest at {hz:.6g} Hz, {omega:g} rad/s), so the k-th frequencies "
+            f"differ by {effect:.1e}; the modes both have move by {moved:.1e}")
