@@ -151,3 +151,16 @@ def test_ctrl_c_exits_130(monkeypatch, capsys):
     monkeypatch.setattr(exponential, "integrate", interrupted)
     assert main(["simulate", "torque", "--model", "foam", "--t-end", "5"]) == 130
     assert capsys.readouterr().err == "flexsat: interrupted\n"
+
+
+def test_a_scene_without_hub_inertia_spins_up_but_refuses_a_torque_slew(capsys):
+    # the spin-up prescribes the hub, whose inertia it never uses; it was refused with
+    # "which --method amm needs" (simulate has no --method)
+    scene = "scenes/stubby_fast_beam.toml"
+    assert main(["simulate", "slew", "--model", "foam", "--scene", scene, "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["status"] == "ok" and out["met"]
+    assert main(["simulate", "torque", "--model", "foam", "--scene", scene]) == 2
+    err = capsys.readouterr().err
+    assert "the torque slew turns a free hub, whose [hub] inertia the scene does not give" \
+        in err and err.count("\n") == 1

@@ -41,9 +41,14 @@ def _simulate(args: argparse.Namespace) -> str:
     if args.maneuver == "slew":
         check_spin(scene, args.wf, "--wf")
     else:
-        rate = abs(args.tau0) * args.period / (scene.hub_inertia or 1.0)
+        if scene.hub_inertia is None:
+            raise UsageError(f"flexsat: error: {args.scene}: the torque slew turns a free hub, "
+                             "whose [hub] inertia the scene does not give (kg·m², > 0)")
+        rate = abs(args.tau0) * args.period / scene.hub_inertia
         check_spin(scene, rate, "--tau0 * --period / hub inertia (the hub rate it gives)")
-    satellite = amm_satellite(scene, "in")
+    # the spin-up prescribes the hub: its inertia is not needed there
+    satellite = amm_satellite(scene, "in", hub="prescribed" if args.maneuver == "slew"
+                              else "free")
     if args.maneuver == "slew":
         maneuver = SpinUp(args.wf, args.tf)
         title = f"spin-up to w_f = {args.wf:g} rad/s in t_f = {args.tf:g} s"

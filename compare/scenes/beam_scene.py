@@ -138,7 +138,7 @@ def amm_satellite(scene: Scene, plane: str | None = None, *,
     import amm
 
     if scene.hub_inertia is None and hub != "prescribed":
-        raise SceneError("the scene has no [hub] inertia, which --method amm needs "
+        raise SceneError("the scene has no [hub] inertia, which a free hub needs "
                          "(kg·m², > 0)")
     if plane is not None:
         scene = replace(scene, plane=plane)
