@@ -283,6 +283,9 @@ def test_resume_reruns_the_cases_whose_tolerance_changed(tmp_path):
     (["--kind", "frequencies", "--param", "omega=0,1e300"], "--param omega 1e+300 rad/s"),
     (["--kind", "slew", "--param", "wf=1e12"], "--param wf 1e+12 rad/s"),
     (["--param", "tau0=1e300"], "--param tau0 * period / hub inertia"),
+    # a torque slew on a scene without hub inertia: every case was the same error record
+    (["scenes/stubby_fast_beam.toml", "--param", "tau0=1,2"],
+     "a torque sweep turns a free hub, whose [hub] inertia the scene does not give"),
 ])
 def test_cli_refuses_bad_tolerances(argv, message, tmp_path, capsys):
     out = tmp_path / "s"

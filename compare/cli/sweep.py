@@ -22,7 +22,12 @@ def _check_spins(kind: str, cases) -> None:
         elif kind == "slew":
             spin, flag = s["wf"], "--param wf"
         else:
-            spin = abs(s["tau0"]) * s["period"] / (case.scene.hub_inertia or 1.0)
+            if case.scene.hub_inertia is None:
+                # a torque slew turns a free hub: every case would be the same error record
+                raise UsageError("flexsat: error: a torque sweep turns a free hub, whose [hub] "
+                                 "inertia the scene does not give (kg·m², > 0; or --param "
+                                 "hub_inertia=...)")
+            spin = abs(s["tau0"]) * s["period"] / case.scene.hub_inertia
             flag = "--param tau0 * period / hub inertia (the hub rate it gives)"
         try:
             check_spin(case.scene, spin, flag)
