@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._threads import bounded_threads
 from .axial import FullOperators, assemble_full
 from .campbell import sweep_speeds
 from .critical import critical_speed_on
@@ -41,6 +42,7 @@ def _relative_error(coarse: np.ndarray, fine: np.ndarray, scale: float) -> float
     return float(np.max(np.abs(coarse - fine) / 15 / np.maximum(np.abs(fine), scale)))
 
 
+@bounded_threads
 def choose_full_elements(beam: Beam, model: str, omega_rad_s: float, count: int,
                          tolerance: float = DEFAULT_TOLERANCE,
                          axial_force: str = "inextensible") -> MeshChoice:
@@ -74,6 +76,7 @@ def choose_full_elements(beam: Beam, model: str, omega_rad_s: float, count: int,
     return MeshChoice(elements, error)
 
 
+@bounded_threads
 def full_critical_speed_on(ops: FullOperators, model: str = "tlam") -> float | None:
     """Lowest Ω > 0 at which the full model loses stability (module docstring), or None.
 
@@ -165,6 +168,7 @@ def _reduced_at(forms: FullForms, basis: np.ndarray, count: int
     return lam[order], y[:, order]
 
 
+@bounded_threads
 def full_campbell_on(ops: FullOperators, model: str, omega_max_rad_s: float, points: int,
                      count: int = 5, tolerance: float = 1e-9,
                      axial_force: str = "inextensible") -> FullCampbellResult:
@@ -199,6 +203,7 @@ def full_campbell_on(ops: FullOperators, model: str, omega_max_rad_s: float, poi
                             tolerance, axial_force)
 
 
+@bounded_threads
 def full_campbell_at(ops: FullOperators, model: str, speeds_rad_s: np.ndarray, count: int = 5,
                      tolerance: float = 1e-9, axial_force: str = "inextensible",
                      vectors: bool = False) -> FullCampbellResult:

@@ -31,6 +31,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse.linalg as spla
 
+from ._threads import bounded_threads
 from .axial import FullOperators
 from .full_forms import AXIAL_FORCES, AxialForce, FullForms
 from .modal import lowest_modes
@@ -300,6 +301,7 @@ def _normalized(forms: FullForms, x: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return v * phase, s * phase
 
 
+@bounded_threads
 def full_frequencies_on(ops: FullOperators, omega_rad_s: float, model: str, count: int = 5,
                         axial_force: str = "inextensible") -> FullFrequencyResult:
     """Lowest ``count`` modes of the full model on an assembled mesh.

@@ -9,6 +9,13 @@ import amm._threads
 import fem_beam._threads
 from amm import frequencies_from_matrices, tlam_critical_speed
 from fem_beam.campbell import campbell_on
+from fem_beam.full_model import (
+    choose_full_elements,
+    full_campbell_at,
+    full_campbell_on,
+    full_critical_speed_on,
+)
+from fem_beam.gyroscopic import full_frequencies_on
 from fem_beam.modal import lowest_modes
 
 
@@ -27,8 +34,13 @@ def test_bound_inside_restored_outside(module):
         assert _blas_threads() == outside
 
 
+# the full model's gyroscopic solves were left out once: on 2 busy cores its NE = 104
+# frequencies took 0.8–1.1 s with the default threads against 20 ms on one, a 11-speed Campbell
+# sweep 3.7 s against 0.08 s
 @pytest.mark.parametrize("function", [lowest_modes, campbell_on, frequencies_from_matrices,
-                                      tlam_critical_speed])
+                                      tlam_critical_speed, full_frequencies_on,
+                                      choose_full_elements, full_critical_speed_on,
+                                      full_campbell_on, full_campbell_at])
 def test_eigen_work_runs_bounded(function):
     assert function.__wrapped__.__name__ == function.__name__
     assert function.__code__.co_name == "bounded"
