@@ -34,6 +34,7 @@ import numpy as np
 from ._arrays import frozen, symmetric
 from ._checks import check_modes
 from ._shapes import admissible_basis, split_rule
+from ._threads import bounded_threads
 from .bases import Basis, CantileverBasis, RodBasis
 from .foreshortening import d_matrix_by_definition, shape_integral  # re-exported
 from .parameters import Satellite
@@ -146,6 +147,7 @@ class ModalMatrices:
         )
 
 
+@bounded_threads
 def modal_matrices(
     satellite: Satellite,
     modes: int,
