@@ -100,9 +100,12 @@ def _interrupts_between_chunks() -> Iterator[Callable[[], None]]:
         signal.signal(signum, lambda number, frame: received.append(number))
 
     def deliver() -> None:
-        if signal.SIGINT in received:
+        # each signal is delivered once: a SIGTERM handler that returns is not called again
+        pending = list(received)
+        received.clear()
+        if signal.SIGINT in pending:
             raise KeyboardInterrupt
-        if signal.SIGTERM in received:
+        if signal.SIGTERM in pending:
             held[signal.SIGTERM](signal.SIGTERM, None)
 
     try:
@@ -110,6 +113,9 @@ def _interrupts_between_chunks() -> Iterator[Callable[[], None]]:
     finally:
         for signum, handler in held.items():
             signal.signal(signum, handler)
+    # a signal that arrived after the last chunk's delivery (the run's own wrap-up) would
+    # otherwise be lost with the flag: Ctrl-C there was swallowed and the command ran on
+    deliver()
 
 
 def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model, fixed,

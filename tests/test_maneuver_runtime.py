@@ -149,3 +149,29 @@ def test_start_bench_measures_cold_and_warm_processes():
     assert start.specializations == {"amm.kernels.rhs": 1, "amm.compiled.integrate": 1,
                                      "amm.exponential.integrate": 1}
     assert start.numpy_cpu_s < start.warm_cpu_s < start.cold_cpu_s
+
+
+def test_ctrl_c_after_a_runs_last_chunk_is_not_swallowed():
+    # the slow SIGINT test once ended with exit 0: a Ctrl-C landing after the last chunk's
+    # delivery only set the flag, the handlers were restored, and the command ran on
+    import amm.runs
+
+    with pytest.raises(KeyboardInterrupt):
+        with amm.runs._interrupts_between_chunks() as deliver:
+            deliver()
+            os.kill(os.getpid(), signal.SIGINT)  # the run's wrap-up, after its last chunk
+
+
+def test_a_sigterm_handler_that_returns_is_called_once():
+    import amm.runs
+
+    calls = []
+    previous = signal.signal(signal.SIGTERM, lambda number, frame: calls.append(number))
+    try:
+        with amm.runs._interrupts_between_chunks() as deliver:
+            os.kill(os.getpid(), signal.SIGTERM)
+            deliver()
+            deliver()  # the next chunk: nothing new arrived
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert calls == [signal.SIGTERM]
