@@ -22,11 +22,20 @@ exponent (static buckling, no oscillation) or ``"flutter"`` for a complex one wi
 real part and nonzero imaginary part (a growing oscillation at ``|Im s| / 2π`` Hz, its
 ``flutter_frequency_hz``).
 
-Each eigenvalue carries a first-order error bound from the conditioning of the problem,
-``ε (‖K‖ + |s| ‖G‖ + |s|² ‖M‖) ‖x‖² / |xᴴ M x|`` relative to ``max(|s|², 1e-6 λ₀)``, with
+Each eigenvalue carries a round-off error bound, relative to ``max(|s|², 1e-6 λ₀)`` with
 ``λ₀`` the lowest first-mode eigenvalue at rest of the fields modelled (bending, and axial
 in the full model), so that an ω² crossing zero at a critical speed is measured against the
-beam's own scale, not against zero; a result whose bound
+beam's own scale, not against zero. The eigenvalues that are refined (the Rayleigh quotient,
+or the Rayleigh functional of the gyroscopic problem, of the computed vector ``x``) are bounded
+by what that refinement leaves: the rounding of its quadratic forms and of the stiffness
+itself, ``n ε (|x|ᵀ(|K(0)| + |K(Ω) − K(0)|)|x| + |s| |x|ᵀ|G||x| + |s|² |x|ᵀ|M||x|) / |xᴴ M x|``
+(the summands' magnitudes: they cancel near a critical speed), plus the functional's own
+error, quadratic in the eigenvector's, ``‖r‖²_M⁻¹ / (|xᴴ M x| · gap)`` with the residual
+``r = (s²M + sG + K) x`` and the distance to the nearest other ω². The flutter exponents,
+which are not refined, keep the dense solver's first-order bound
+``ε (‖K‖ + |s| ‖G‖ + |s|² ‖M‖) ‖x‖² / |xᴴ M x|``. (The norm bound applied to refined values
+was ~1e8 times too pessimistic with many modes: 6.7e-2 against an agreement with the FE route
+to 1e-13 at n = 200 on a slender beam, which it refused as meaningless.) A result whose bound
 exceeds :data:`MEANINGLESS_ERROR` among the modes reported is refused
 (:func:`refuse_meaningless`, ``ArithmeticError``); any non-finite eigenvalue always is.
 """
@@ -234,7 +243,13 @@ def frequencies_from_matrices(
         stable = eigenvalues > 0.0
         growth = np.sqrt(np.maximum(-eigenvalues, 0.0))
         flutter = np.zeros(len(eigenvalues), dtype=bool)
-    bounds = _error_bounds(system, exponents, vectors, _lowest_field_scale(matrices, full))
+    # the stiffness is a sum, K(Ω) = K(0) + Ω²(…): its entries carry the rounding of the
+    # summands, which cancel near a critical speed, so the bound takes their magnitudes
+    rest = linearize(matrices, 0.0, model, hub=hub, full=full).stiffness
+    magnitude = np.abs(rest) + np.abs(system.stiffness - rest)
+    # the flutter exponents are the only ones the Rayleigh functional does not refine
+    bounds = _error_bounds(system, exponents, vectors, _lowest_field_scale(matrices, full),
+                           refined=~flutter, stiffness_magnitude=magnitude)
     _refuse_meaningless(eigenvalues, bounds)
     return FrequencyResult(
         omega_rad_s=system.omega_rad_s,
@@ -276,19 +291,54 @@ def _lowest_field_scale(matrices: ModalMatrices, full: bool) -> float:
 
 
 def _error_bounds(system: LinearizedSystem, exponents: np.ndarray, vectors: np.ndarray,
-                  field_scale: float) -> np.ndarray:
-    """First-order relative error bound of each ``ω² = −s²`` from round-off (module doc);
-    ``field_scale`` is the lowest first-mode eigenvalue at rest of the fields (rad²/s²)."""
+                  field_scale: float, refined: np.ndarray | None = None,
+                  stiffness_magnitude: np.ndarray | None = None) -> np.ndarray:
+    """Relative round-off error bound of each ``ω² = −s²`` (module doc); ``field_scale`` is
+    the lowest first-mode eigenvalue at rest of the fields (rad²/s²), ``refined`` marks the
+    eigenvalues replaced by their Rayleigh quotient or functional (default: all), and
+    ``stiffness_magnitude`` bounds the entries' summands, |K(0)| + |K(Ω) − K(0)| (default
+    |K|)."""
     eps = np.finfo(float).eps
-    norm_m = np.linalg.norm(system.mass, 2)
-    norm_g = np.linalg.norm(system.gyroscopic, 2)
-    norm_k = np.linalg.norm(system.stiffness, 2)
+    mass, gyro, stiffness = system.mass, system.gyroscopic, system.stiffness
+    refined = np.ones(len(exponents), bool) if refined is None else np.asarray(refined)
     size = np.abs(exponents)
-    x2 = np.sum(np.abs(vectors) ** 2, axis=0)
-    xmx = np.abs(_quadratic_form(vectors, system.mass))
-    absolute = eps * (norm_k + size * norm_g + size**2 * norm_m) * x2 / xmx
-    floor = _ZERO_CROSSING * field_scale
+
+    def forms(matrix: np.ndarray, columns: np.ndarray) -> np.ndarray:
+        return np.sum(columns.conj() * (matrix @ columns), axis=0).real
+
+    xmx = np.abs(forms(mass, vectors))
     with np.errstate(all="ignore"):
+        # what the refinement leaves: its quadratic forms' rounding (componentwise, n ε)...
+        ax = np.abs(vectors)
+        magnitude = np.abs(stiffness) if stiffness_magnitude is None else stiffness_magnitude
+        rounding = len(mass) * eps * (forms(magnitude, ax) + size * forms(np.abs(gyro), ax)
+                                      + size**2 * forms(np.abs(mass), ax)) / xmx
+        # ... and its own error, quadratic in the eigenvector's (Temple-Kato): ‖r‖²_M⁻¹ / gap
+        residual = (stiffness @ vectors + (gyro @ vectors) * exponents
+                    + (mass @ vectors) * exponents**2)
+        factor = np.linalg.cholesky(mass)
+        squared = np.sum(np.abs(np.linalg.solve(factor, residual)) ** 2, axis=0)
+        omega2 = -(exponents**2)
+        order = np.argsort(omega2.real, kind="stable")
+        ranked = omega2[order]
+        gaps = np.full(ranked.size, np.inf)
+        if ranked.size > 1:
+            steps = np.abs(np.diff(ranked))
+            gaps[:-1], gaps[1:] = steps, np.minimum(gaps[1:], steps)
+        else:
+            gaps[:] = np.abs(ranked)
+        gap = np.empty_like(gaps)
+        gap[order] = gaps
+        quadratic = squared / (xmx * gap)
+        absolute = rounding + quadratic
+        # what the dense solver guarantees bounds the unrefined (flutter) exponents, and caps
+        # a refined one whose quadratic term is large (a near-double ω², whose gap is ~0)
+        if np.any(~refined | (quadratic > rounding)):
+            x2 = np.sum(np.abs(vectors) ** 2, axis=0)
+            solver = eps * (np.linalg.norm(stiffness, 2) + size * np.linalg.norm(gyro, 2)
+                            + size**2 * np.linalg.norm(mass, 2)) * x2 / xmx
+            absolute = np.where(refined, np.minimum(absolute, solver), solver)
+        floor = _ZERO_CROSSING * field_scale
         return absolute / np.maximum(size**2, floor)
 
 

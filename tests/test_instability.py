@@ -62,7 +62,8 @@ def test_meaningless_conditioning_is_refused(change):
 
 def test_an_eigenvalue_crossing_zero_is_reported_not_refused():
     # at the TLAM critical speed ω₁² is ~0: its error is small against the beam's scale
-    # (measured bounds 7e-7 simplified, 3e-3 full, whose ‖K‖ holds the axial stiffness EA)
+    # (measured bounds 2e-9 simplified, 4e-9 full: the rounding of K = K(0) − Ω²(…), whose
+    # summands cancel there)
     omega = tlam_critical_speed(PAPER_SATELLITE)
     for full, bound in ((False, 1e-5), (True, MEANINGLESS_ERROR)):
         result = frequencies(PAPER_SATELLITE, omega, "tlam", modes=5, full=full)
@@ -127,3 +128,49 @@ def test_simulate_warns_beyond_small_deflections(capsys):
     assert len(out["warnings"]) == 1 and "beyond 0.3 L" in out["warnings"][0]
     assert main(["simulate", "torque", "--model", "foam", "--json"]) == 0
     assert json.loads(capsys.readouterr().out)["warnings"] == []
+
+
+# slenderness L/√(I/A) = 1e5, the top of the range scenes accept: the full model's axial
+# stiffness makes ‖K‖ ~1e8 times the lowest bending eigenvalue at n = 120
+SLENDER = replace(PAPER_SATELLITE, second_moment=7.3025e-13)
+
+
+def test_many_modes_on_a_slender_beam_are_answered_and_agree_with_the_mesh():
+    # the dense solver's norm bound, applied to the refined eigenvalues, once said 2.4e-2 at
+    # n = 120 (6.7e-2 at 200) and the result was refused as meaningless; it agrees with the
+    # FE route to 1e-13 (mode 1) and 2e-10 (mode 3, the mesh's own error)
+    import fem_beam
+
+    payload = frequencies_payload(SLENDER, "foam", 0.01, 3, 120, full=True)
+    assert max(payload["error_bound_rel"]) < 1e-11 and payload["warnings"] == []
+    beam = fem_beam.Beam(length=10.0, area=7.3025e-5, second_moment=7.3025e-13,
+                         density=2653.8, youngs_modulus=6.9268e10, hub_radius=1.0)
+    mesh = fem_beam.frequencies(beam, 0.01, "foam", 3, 400, full=True).eigenvalues_rad2_s2
+    assert np.allclose(payload["eigenvalues_rad2_s2"], mesh, rtol=1e-9, atol=0)
+
+
+@pytest.mark.parametrize("satellite, modes", [(PAPER_SATELLITE, 60), (SLENDER, 60)],
+                         ids=["paper", "slender"])
+def test_the_round_off_bound_covers_componentwise_perturbations(satellite, modes):
+    # round-off is a componentwise perturbation of the matrices: perturbing every entry by up
+    # to 4ε must move the lowest ω² by less than the bound (measured: 17–70× less)
+    from amm.frequencies import _error_bounds, _gyroscopic_modes, _lowest_field_scale
+
+    matrices = modal_matrices(satellite, modes, axial=True)
+    system = linearize(matrices, 1.0, "foam", full=True)
+    s, x = _gyroscopic_modes(system)
+    omega2 = -(s**2).real[:5]
+    bound = _error_bounds(system, s, x, _lowest_field_scale(matrices, True))[:5]
+    rng = np.random.default_rng(7)
+
+    def perturbed(a, skew=False):
+        p = a * (1.0 + 4.0 * np.finfo(float).eps * rng.uniform(-1.0, 1.0, a.shape))
+        return 0.5 * (p - p.T) if skew else 0.5 * (p + p.T)
+
+    for _ in range(4):
+        other = replace(system, mass=perturbed(system.mass),
+                        stiffness=perturbed(system.stiffness),
+                        gyroscopic=perturbed(system.gyroscopic, skew=True))
+        s2, _ = _gyroscopic_modes(other)
+        assert np.all(np.abs(-(s2**2).real[:5] / omega2 - 1.0) <= bound)
+    assert np.all(bound < 1e-12)
