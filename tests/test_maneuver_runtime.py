@@ -89,10 +89,13 @@ def test_a_failure_within_small_deflection_theory_gives_only_its_reason():
 def test_sigint_during_a_compiled_run_exits_130_without_traceback(run):
     # both runs last well over a minute: the signal lands inside the integration
     env = dict(os.environ)
+    # a test run started in the background (`pytest &`) ignores SIGINT, and so would the
+    # child it starts, which then ran to its end with exit 0: give it the default handling
     proc = subprocess.Popen(
         [sys.executable, "-m", "compare.cli.app", "simulate", "torque", "--model", "foam",
          *run, "--max-steps", "100000000"],
-        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(8.0)  # imports, cache load, then well inside the integration
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
