@@ -151,3 +151,13 @@ def test_campbell_cli_refusals(capsys, argv, message):
     assert main(["campbell", *argv]) == 2
     err = capsys.readouterr().err
     assert message in err and "Traceback" not in err
+
+
+def test_an_amm_fallback_sweep_says_so_and_advises_the_mesh(capsys):
+    # no assumed-mode basis reaches 1e-6 over 0–20 rad/s: the paper's n = 5 is drawn and
+    # flagged. Its NOT MET once advised "drop --modes", an option the user had not given.
+    assert main(["campbell", "--method", "amm", "--model", "foam", "--omega-max", "20",
+                 "--points", "5", "--count", "3"]) == 0
+    line = capsys.readouterr().out.splitlines()[1]
+    assert line.startswith("amm model amm n=5 simplified (fallback)") and "NOT MET" in line
+    assert "--method fe" in line and "--modes" not in line

@@ -181,7 +181,7 @@ def _campbell(args: argparse.Namespace) -> str:
     if args.count < 1:
         raise UsageError(f"flexsat: error: count must be an integer >= 1, got {args.count}")
 
-    chosen = {}
+    chosen, fallback = {}, {}
 
     def run(method: str):
         # the model is chosen for --rtol at both ends of the sweep (explicit sizes win);
@@ -196,10 +196,11 @@ def _campbell(args: argparse.Namespace) -> str:
 
         try:
             answer = choose(args.modes if method == "amm" else None)
-        except SelectionError:
+        except SelectionError as exc:
             if args.rtol is not None or method != "amm":
                 raise
             answer = choose(5)
+            fallback[method] = str(exc)
         chosen[method] = answer
         if method == "fe":
             beam = fe_beam(scene_of(args), args.plane)
@@ -232,13 +233,17 @@ def _campbell(args: argparse.Namespace) -> str:
              f"[{speeds.min():g}, {speeds.max():g}] rad/s, modes tracked by MAC (lowest "
              f"neighbour MAC {data.neighbour_mac.min():.4f}); {data.accuracy}"]
     for method, answer in chosen.items():
-        lines.append(f"{method} model {answer.model.label()} "
-                     f"({'explicit' if answer.model.explicit else 'chosen'}): estimated error "
+        how = ("fallback" if method in fallback
+               else "explicit" if answer.model.explicit else "chosen")
+        lines.append(f"{method} model {answer.model.label()} ({how}): estimated error "
                      f"{answer.estimated_error:.1e} relative at the ends of the sweep "
                      f"(tolerance {answer.tolerance:.1e})"
-                     + ("" if answer.met else " NOT MET" + _advice(
-                         {"discretization": answer.estimated_error, **answer.budget},
-                         answer.model.explicit, answer.model.route)))
+                     + ("" if answer.met else " NOT MET" + (
+                         " (no assumed-mode basis reaches the tolerance over this sweep, so "
+                         "the paper's n = 5 is drawn: --method fe)" if method in fallback
+                         else _advice({"discretization": answer.estimated_error,
+                                       **answer.budget},
+                                      answer.model.explicit, answer.model.route))))
     if data.neighbour_mac.min() < 0.9:
         step, mode = np.unravel_index(np.argmin(data.neighbour_mac), data.neighbour_mac.shape)
         lines.append(f"warning: mode tracking is ambiguous between {data.omega_rad_s[step]:.6g} "
