@@ -159,10 +159,16 @@ def test_ctrl_c_after_a_runs_last_chunk_is_not_swallowed():
     # delivery only set the flag, the handlers were restored, and the command ran on
     import amm.runs
 
-    with pytest.raises(KeyboardInterrupt):
-        with amm.runs._interrupts_between_chunks() as deliver:
-            deliver()
-            os.kill(os.getpid(), signal.SIGINT)  # the run's wrap-up, after its last chunk
+    # Python's own SIGINT handling, whatever this test process inherited (`pytest &` ignores
+    # SIGINT)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with amm.runs._interrupts_between_chunks() as deliver:
+                deliver()
+                os.kill(os.getpid(), signal.SIGINT)  # the run's wrap-up, after its last chunk
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def test_a_sigterm_handler_that_returns_is_called_once():
