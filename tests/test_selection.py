@@ -297,3 +297,15 @@ def test_a_state_space_analysis_writes_the_plant_on_the_chosen_model(tmp_path, c
     hz = np.array(answer["frequencies_hz"][0])
     assert np.allclose(positive[:3] / (2 * np.pi), hz, rtol=1e-10)
     assert plant["input_names"] == ["hub_torque"]
+
+
+def test_more_modes_than_an_assumed_mode_basis_holds_get_the_axial_effect_from_the_mesh():
+    # count > 32: the axial check on 32 assumed modes compared 32 simplified with 64 full
+    # eigenvalues and the command failed with "operands could not be broadcast"
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [1.0], 33, 1e-6,
+                             route="fe", full=False)
+    axial = next(x for x in answer.model.left_out if x.what == "axial field (full model)")
+    # the full model's lowest 33 include its first axial modes (127.7, 383, 638 Hz): rank by
+    # rank the frequencies differ by order one
+    assert axial.effect is not None and 0.1 < axial.effect < 1.0
+    assert len(answer.value["frequencies_hz"][0]) == 33

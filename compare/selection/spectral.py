@@ -380,20 +380,31 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
     it is in words (:func:`_axial_detail`; empty when it could not be measured).
 
     Measured with assumed modes on the chosen basis size (at least 8 modes so the rod basis
-    resolves the low axial modes), full against simplified; for a sweep at its end speeds.
+    resolves the low axial modes), full against simplified; for a sweep at its end speeds. More
+    modes than :data:`MAX_MODES` are measured on the chosen mesh instead.
     """
-    n = max(chosen[1] if chosen[0] == "amm" else 8, 8, count)
-    n = min(n, MAX_MODES)
     # the Coriolis coupling grows with the spin: a sweep is measured at its end speeds
     speeds = (speeds[0], speeds[-1]) if len(speeds) > 2 else speeds
-    try:
-        _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, False)
-        results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
-    except ValueError:
-        return None, ""
+    if count > MAX_MODES:
+        # more modes than an assumed-mode basis here holds: on the chosen mesh (prescribed
+        # hub), which has them all
+        if chosen[0] != "fe" or hub != "prescribed" or not fe_supports_full():
+            return None, ""
+        _, simplified = fe_spectrum(scene, plane, model, speeds, count, chosen[1], False)
+        # only the lowest `count` full modes (twice as many cost ~10x here): the words then
+        # give the rank-wise change without naming the axial modes among them
+        results, full = fe_spectrum(scene, plane, model, speeds, count, chosen[1], True)
+        every = [r.eigenvalues_rad2_s2 for r in results]
+    else:
+        n = min(max(chosen[1] if chosen[0] == "amm" else 8, 8, count), MAX_MODES)
+        try:
+            _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, False)
+            results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
+        except ValueError:
+            return None, ""
+        every = [r.eigenvalues_rad2_s2 for r in results]
     effect = relative_gap(simplified, full, _scale(scene))
-    return effect, _axial_detail(simplified, [r.eigenvalues_rad2_s2 for r in results],
-                                 speeds, count, effect)
+    return effect, _axial_detail(simplified, every, speeds, count, effect)
 
 
 def _axial_detail(simplified, full_all, speeds, count: int, effect: float) -> str:
