@@ -277,3 +277,30 @@ def test_a_pole_whose_stability_the_richer_model_contradicts_is_unresolved(tmp_p
         assert json.loads(str(read_npz(path)["metadata"]))["eigenvalue_errors_rel"] == [None]
     else:
         assert np.isinf(scipy.io.loadmat(path)["eigenvalue_errors_rel"]).all()
+
+
+@pytest.mark.parametrize("elements", [104, 400])
+def test_fe_poles_agree_with_the_amm_plant_within_both_estimates(elements):
+    # the Rayleigh quotients once took the energy from the assembled stiffness, whose entries
+    # EI/h³ cancel: at NE = 400 the lowest pole was 1.5e-6 off against a Richardson estimate
+    # of 5e-12. Factored energies and the ε·NE² round-off term (measured 7.8e-11 there).
+    fe = linearize_fe(BEAM, SAT.hub_inertia, 1.0, "foam", modes=5, elements=elements)
+    am = linearize_amm(SAT, 1.0, "foam", modes=60)
+    gap = np.abs(np.sqrt(np.array(fe.elastic_eigenvalues_rad2_s2))
+                 / np.sqrt(np.array(am.elastic_eigenvalues_rad2_s2[:5])) - 1.0)
+    # Richardson is an estimate, asymptotically exact: at NE = 104 the true error of modes 3
+    # and 5 exceeds it by 0.04 % and 0.3 %
+    bound = np.array(fe.eigenvalue_errors) + np.array(am.eigenvalue_errors[:5])
+    assert np.all(gap <= 1.1 * bound)
+
+
+def test_fe_poles_do_not_depend_on_the_blas_thread_count():
+    # they moved by 7e-9 (mode 1, NE = 104) between one and two OpenBLAS threads
+    from threadpoolctl import threadpool_limits
+
+    poles = []
+    for threads in (1, 2):
+        with threadpool_limits(threads, user_api="blas"):
+            plant = linearize_fe(BEAM, SAT.hub_inertia, 1.0, "foam", modes=5, elements=104)
+        poles.append(np.array(plant.elastic_eigenvalues_rad2_s2))
+    assert np.allclose(poles[0], poles[1], rtol=1e-12, atol=0)

@@ -117,7 +117,20 @@ def fe_system(ops: fem_beam.BeamOperators, hub_inertia_kg_m2: float, omega_rad_s
         rows_v.append(row_v)
     torque = np.zeros(size)
     torque[0] = 1.0
+    bk, bg, bm = ops.curvature_rows, ops.slope_rows, ops.value_rows
+
+    def energy(v: np.ndarray) -> np.ndarray:
+        # 2 vᵀK_b v as sums of squares over quadrature points (fem_beam's factored forms): the
+        # assembled K_b's entries EI/h³ cancel down to ρA h ω², which cost the lowest pole
+        # ~1e-8 of its value at NE = 104 (and made it change with the BLAS thread count)
+        out = np.sum((bk @ v) ** 2, axis=0)
+        if geometric:
+            out = out + geometric * np.sum((bg @ v) ** 2, axis=0)
+        if softening:
+            out = out - softening * np.sum((bm @ v) ** 2, axis=0)
+        return 2.0 * out
+
     return SecondOrderSystem(mass=0.5 * (mass + mass.T), gyroscopic=np.zeros((size, size)),
                              stiffness=0.5 * (stiffness + stiffness.T), torque_vector=torque,
                              output_displacement=np.array(rows_z),
-                             output_velocity=np.array(rows_v))
+                             output_velocity=np.array(rows_v), elastic_energy=energy)

@@ -18,7 +18,7 @@ import numpy as np
 from compare.selection.records import ROUNDOFF_FLOOR
 
 __all__ = ["Plant", "OUTPUTS", "DEFAULT_OUTPUTS", "linearize_amm", "linearize_fe",
-           "relative_errors", "richer_assumed_modes",
+           "relative_errors", "richer_assumed_modes", "FE_ROUNDOFF_FACTOR",
            "check_outputs", "check_damping"]
 
 OUTPUTS: dict[str, str] = {
@@ -210,6 +210,13 @@ def _verdict(poles: np.ndarray, eigenvalues: np.ndarray, model: str
         return False, growth, (f"UNSTABLE: {kind}, {divergent} mode(s) with ω² < 0, growth "
                                f"rate {growth:.6g} 1/s")
     return False, growth, f"UNSTABLE: flutter, growth rate {growth:.6g} 1/s"
+
+
+FE_ROUNDOFF_FACTOR = 4.0
+"""Round-off of the FE plant's poles, relative √ω², as a multiple of ε·NE²: the energies are
+evaluated in factored form (error ~ε·NE²), the vectors come from a dense solve. Measured against
+the assumed-mode plant on 60 modes at 1 rad/s: 3.3e-12 at NE = 200, 7.8e-11 at NE = 400
+(ε·NE² = 8.9e-12 and 3.6e-11)."""
 
 
 def relative_errors(values, reference, divisor: float = 1.0,
@@ -409,7 +416,10 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                                       omega, model, names), int(modes),
                             np.zeros(int(modes))).eigenvalues_rad2_s2
     divisor = (ops.elements / other) ** 4 - 1.0 if other < ops.elements else 15.0 / 16.0
-    errors = relative_errors(space.eigenvalues_rad2_s2, lam, divisor)
+    # plus the round-off, which Richardson does not see and which grows like ε·NE²
+    roundoff = FE_ROUNDOFF_FACTOR * np.finfo(float).eps * ops.elements**2
+    errors = tuple(e + roundoff for e in relative_errors(space.eigenvalues_rad2_s2, lam,
+                                                         divisor))
     return _plant(space, outputs=names, omega0=omega, route="fe", model=model,
                   plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
                   errors=errors,

@@ -22,6 +22,7 @@ truncation of the FE route.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -43,6 +44,11 @@ class SecondOrderSystem:
         ``b``, shape (N,).
     output_displacement, output_velocity : ndarray
         ``Cz`` and ``Cv``, shape (outputs, N).
+    elastic_energy : callable, optional
+        ``Y -> (yᵀ K_yy y per column)`` for elastic coordinates ``y = z[1:]`` (N − 1, k),
+        computed more accurately than from ``stiffness`` (the FE route's factored energies,
+        whose round-off grows like ε·NE² where the assembled matrix's grows like ε·NE⁴);
+        None: from ``stiffness``.
     """
 
     mass: np.ndarray
@@ -51,6 +57,7 @@ class SecondOrderSystem:
     torque_vector: np.ndarray
     output_displacement: np.ndarray
     output_velocity: np.ndarray
+    elastic_energy: Callable[[np.ndarray], np.ndarray] | None = None
 
 
 @dataclass(frozen=True, eq=False)
@@ -79,9 +86,10 @@ def _elastic_modes(system: SecondOrderSystem) -> tuple[np.ndarray, np.ndarray]:
     reduced_stiffness = stiffness[1:, 1:]
     _, vectors = la.eigh(reduced_stiffness, reduced_mass)
     # Rayleigh quotients: an error quadratic in the eigenvector error (full relative accuracy
-    # of the small ω² even when ‖K‖ is large)
-    quotients = (np.einsum("ik,ij,jk->k", vectors, reduced_stiffness, vectors)
-                 / np.einsum("ik,ij,jk->k", vectors, reduced_mass, vectors))
+    # of the small ω² even when ‖K‖ is large, provided the energy is evaluated accurately)
+    energy = (np.einsum("ik,ij,jk->k", vectors, reduced_stiffness, vectors)
+              if system.elastic_energy is None else system.elastic_energy(vectors))
+    quotients = energy / np.einsum("ik,ij,jk->k", vectors, reduced_mass, vectors)
     order = np.argsort(quotients, kind="stable")
     quotients, vectors = quotients[order], vectors[:, order]
     # a deterministic sign: the largest entry of each shape positive
