@@ -158,15 +158,25 @@ def plant_section(quick: bool = False, omega0_rad_s: float = 1.0,
     fe_poles = np.sort(np.abs(fe.poles.imag[fe.poles.imag > 0]))
     am_poles = np.sort(np.abs(am.poles.imag[am.poles.imag > 0]))
     gains = {"amm": am.dc_gain(), "fe": fe.dc_gain()}
+    ratios = [abs(a - f) / f / (ea + ef) for a, f, ea, ef in zip(
+        am_poles, fe_poles, am.eigenvalue_errors, fe.eigenvalue_errors, strict=True)]
     lines = ["## The plant for controller design", "",
              f"Free hub, linearized about Ω0 = {omega0_rad_s:g} rad/s (FOAM), input hub torque, "
              f"modal damping ζ = {damping:g}; AMM with n = 5, FE reduced to its 5 lowest "
              "free-hub modes (`flexsat linearize`).", "",
              "![Bode plots](bode.png)", "",
-             "| mode | AMM pole Im s (rad/s) | FE pole Im s (rad/s) | relative difference |",
-             "|---:|---:|---:|---:|"]
-    for k, (a, f) in enumerate(zip(am_poles, fe_poles, strict=True), start=1):
-        lines.append(f"| {k} | {a:.8g} | {f:.8g} | {abs(a - f) / f:.1e} |")
+             "Each pole's estimated error is that of its undamped frequency (`flexsat "
+             "linearize`: AMM against 2n modes, FE by Richardson in NE plus round-off); the "
+             f"difference of the two routes is {min(ratios):.2f}–{max(ratios):.2f} times the "
+             "sum of the two estimates (n against 2n leaves out the 2n basis's own error, a few "
+             "per cent of it at the order the modes converge).", "",
+             "| mode | AMM pole Im s (rad/s) | AMM est. error | FE pole Im s (rad/s) | "
+             "FE est. error | relative difference |",
+             "|---:|---:|---:|---:|---:|---:|"]
+    for k, (a, f, ea, ef) in enumerate(zip(am_poles, fe_poles, am.eigenvalue_errors,
+                                           fe.eigenvalue_errors, strict=True), start=1):
+        lines.append(f"| {k} | {a:.8g} | {ea:.1e} | {f:.8g} | {ef:.1e} | "
+                     f"{abs(a - f) / f:.1e} |")
     lines += ["", "DC gain with the rigid-body mode removed (per N·m): tip deflection "
               f"AMM {gains['amm']['tip_deflection']:.8g} m, FE {gains['fe']['tip_deflection']:.8g}"
               " m; the hub angle rides on the rigid-body term 1/(J s²), J = "
@@ -179,6 +189,8 @@ def plant_section(quick: bool = False, omega0_rad_s: float = 1.0,
         "omega0_rad_s": omega0_rad_s, "damping": damping,
         "amm_frequencies_rad_s": [float(v) for v in am_poles],
         "fe_frequencies_rad_s": [float(v) for v in fe_poles],
+        "amm_estimated_errors_rel": list(am.eigenvalue_errors),
+        "fe_estimated_errors_rel": list(fe.eigenvalue_errors),
         "dc_gain": gains,
         "crossings_fe": [{"order": c.order, "mode": c.mode, "omega_rad_s": c.omega_rad_s,
                           "frequency_hz": c.frequency_hz} for c in tracked[0].crossings],
