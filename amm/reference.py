@@ -14,7 +14,6 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-from scipy.integrate import solve_ivp
 
 from .equations import EquationsOfMotion
 from .maneuvers import Maneuver
@@ -86,6 +85,9 @@ def integrate_reference(rhs, n_state: int, segments, t_out: np.ndarray, rtol: fl
     12 × ``max_steps`` evaluations); ``stop_time`` is set when the last row of ``y_out`` is the
     state where the bound was crossed. ``progress(t)`` is called at each segment's end.
     """
+    # here, not at the top: the other integrators do not need scipy.integrate (~0.3 s)
+    from scipy.integrate import solve_ivp
+
     call = rhs
     if max_steps is not None:
         limit, count = 12 * int(max_steps), [0]
