@@ -36,7 +36,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, jit
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -265,6 +265,8 @@ def _step_coefficients(h, theta, omega, phi, prop, c, damping, trig):
         prop[1, k] = tau * c[1]
         prop[2, k] = omega[k] * omega[k] * tau * c[1]
 
+_call_step_coefficients = by_symbol(_step_coefficients, "amm.exponential._step_coefficients")
+
 
 @_lean(nb.void(_F, _F, _VEC, _VEC, _MAT))
 def _angles(h, theta, omega, damping, trig):
@@ -274,6 +276,8 @@ def _angles(h, theta, omega, damping, trig):
         trig[0, k] = math.cos(s)
         trig[1, k] = math.sin(s)
         trig[2, k] = math.exp(-damping[k] * s)
+
+_call_angles = by_symbol(_angles, "amm.exponential._angles")
 
 
 @_lean(nb.void(_MAT, nb.float64[:, :, ::1]))
@@ -292,6 +296,8 @@ def _multiples(quarter, trig):
         trig[2, 0, k] = ch * cq - sh * sq
         trig[2, 1, k] = sh * cq + ch * sq
         trig[2, 2, k] = rq * rq * rq
+
+_call_multiples = by_symbol(_multiples, "amm.exponential._multiples")
 
 
 @_lean(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC))
@@ -314,6 +320,8 @@ def _spin_product(spin, modal, row, w):
         c += modal[row, m + i] * w[i]
     return s, c
 
+_call_spin_product = by_symbol(_spin_product, "amm.exponential._spin_product")
+
 
 @_lean(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC))
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
@@ -330,7 +338,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
         rate = 0.0
         for k in range(m):
             rate += hub_row[k] * modal[row, m + k]
-    s, c = _spin_product(spin, modal, row, w)
+    s, c = _call_spin_product(spin, modal, row, w)
     w2 = rate * rate
     if free:
         f0 = third - 2.0 * rate * c
@@ -347,6 +355,8 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
         for k in range(m):
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
+_call_lean_load = by_symbol(_lean_load, "amm.exponential._lean_load")
+
 
 @_lean(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I))
 def _to_physical(modal, row, psi, positions, velocities, out, out_row):
@@ -361,6 +371,8 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
         out[out_row, positions[i]] = x
         out[out_row, velocities[i]] = v
 
+_call_to_physical = by_symbol(_to_physical, "amm.exponential._to_physical")
+
 
 @_lean(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
                _MAT, _MAT, _MAT, _VEC, _I))
@@ -370,7 +382,7 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     N = ΨᵀM0ẍ + μξ, ``kernel`` = :func:`amm.kernels.rhs_address`. Compiled on its own:
     inlined, it doubled the integrator's compile time."""
     m = mu.size
-    _to_physical(modal, row, psi, positions, velocities, physical, 0)
+    _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
     call_rhs(kernel, t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
     for i in range(m):
         accel[i] = derivative[0, velocities[i]]
@@ -379,6 +391,8 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
         for j in range(m):
             acc += to_modal[i, j] * accel[j]
         loads[out_row, i] = acc
+
+_call_general_load = by_symbol(_general_load, "amm.exponential._general_load")
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -402,11 +416,11 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
     a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;
     b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3.
     """
-    _angles(h, 0.25, omega, damping, quarter)
-    _multiples(quarter, trig)
-    _step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
-    _step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
-    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
+    _call_angles(h, 0.25, omega, damping, quarter)
+    _call_multiples(quarter, trig)
+    _call_step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
+    _call_step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
+    _call_step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
     table[:] = 0.0
     for r in range(2):
         for k in range(omega.size):
@@ -437,6 +451,8 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
             # N4), so the local error is h ∫ e^{(1−σ)hL} C σ(σ−½)(σ−1) dσ
             # = h (6φ4 − 3φ3 + ½φ2) C, and C = defect at ¾ / (¾ · ¼ · (−¼))
             defect[r, k] = (6.0 * p4 - 3.0 * p3 + 0.5 * p2) / (-3.0 / 64.0)
+
+_call_tableau = by_symbol(_tableau, "amm.exponential._tableau")
 
 
 @jit(_INTEGRATE_SIG)
@@ -536,7 +552,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 h = t_end - t
             if h != h_coefficients:
                 # a step of the same size (fixed steps, the cap) reuses them
-                _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
+                _call_tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
                          quarter, trig)
                 h_coefficients = h
         row = 0
@@ -557,10 +573,10 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 modal[row, k] = x
                 modal[row, m + k] = v
         if lean:
-            _lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
+            _call_lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
                        hub_load, accel)
         else:
-            _general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
+            _call_general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
                           to_modal, positions, velocities, work, physical, derivative, accel,
                           kernel)
         evaluations += 1
@@ -622,8 +638,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while out_i < t_out.size and t_out[out_i] <= t_new:
             # the same quadrature over [t, t + θh]: third order, the step's result at θ = 1
             theta = (t_out[out_i] - t) / h
-            _angles(h, theta, omega, undamped, dense_trig)
-            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped,
+            _call_angles(h, theta, omega, undamped, dense_trig)
+            _call_step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped,
                                dense_trig)
             for k in range(m):
                 a = modal[0, k]
@@ -653,7 +669,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     v = rho * v + (1.0 - rho) * (d1 + 2.0 * theta * h * d2) / mu[k]
                 modal[1, k] = x
                 modal[1, m + k] = v
-            _to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
+            _call_to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
             out_i += 1
         # PI control (Gustafsson): the estimate is noisy from step to step; the previous
         # step's error damps the reaction (measured: a quarter of the steps rejected without)

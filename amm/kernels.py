@@ -22,8 +22,10 @@ held quasi-static.
 
 from __future__ import annotations
 
+import inspect
 import math
 
+import llvmlite.binding as ll
 import numba as nb
 from numba.core import cgutils, types
 from numba.core import cpu as _cpu
@@ -31,7 +33,7 @@ from numba.extending import intrinsic
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
-           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address"]
+           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address", "by_symbol"]
 
 from ._codes import (
     I_FREE,
@@ -114,6 +116,50 @@ def call_rhs(typingctx, address, t, ys, yr, out, row, ints, reals, ops, vecs, wo
         return context.get_dummy_value()
 
     return types.void(address, *RHS_SIG.args), codegen
+
+
+def by_symbol(function, name: str):
+    """An intrinsic that calls the compiled ``function`` (one explicit signature) by the symbol
+    ``name``, which this registers in the process for the function's code.
+
+    A compiled caller of ``function`` itself links a copy of its code (and of everything it
+    links in turn), which LLVM optimizes and emits again in the caller's module: every helper
+    of an integrator was compiled twice or three times. Called by a symbol, the code exists
+    once. The symbol is resolved when the caller's code is loaded (compiled or from numba's
+    cache), as numba resolves its own runtime's functions, so ``function`` must be compiled,
+    and this called, before any caller is; both live in one file, so numba's cache keeps or
+    drops them together and a caller never meets a callee of another signature.
+    """
+    (sig,) = function.nopython_signatures
+    result = function.overloads[sig.args]
+    ll.add_symbol(name, result.library.get_pointer_to_function(result.fndesc.llvm_func_name))
+    restype, argtypes = sig.return_type, sig.args
+
+    def typer(typingctx, *args):
+        # literal or narrower arguments are cast as a direct call would cast them
+        if len(args) != len(argtypes) or any(
+                typingctx.can_convert(a, b) is None for a, b in zip(args, argtypes, strict=True)):
+            return None
+
+        def codegen(context, builder, signature, llargs):
+            fnty = context.call_conv.get_function_type(restype, argtypes)
+            fn = cgutils.get_or_insert_function(builder.module, fnty, name)
+            llargs = [context.cast(builder, v, a, b)
+                      for v, a, b in zip(llargs, signature.args, argtypes, strict=True)]
+            status, value = context.call_conv.call_function(builder, fn, restype, argtypes,
+                                                            llargs)
+            with cgutils.if_unlikely(builder, status.is_error):
+                context.call_conv.return_status_propagate(builder, status)
+            return context.get_dummy_value() if restype == types.void else value
+
+        return restype(*args), codegen
+
+    # numba folds an intrinsic's arguments by its Python signature: one parameter each
+    parameters = [inspect.Parameter(p, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+                  for p in ["typingctx"] + [f"a{i}" for i in range(len(argtypes))]]
+    typer.__signature__ = inspect.Signature(parameters)
+    typer.__name__ = f"call_{function.__name__}"
+    return intrinsic(typer)
 
 
 @inline
