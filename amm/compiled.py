@@ -28,7 +28,7 @@ import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
 from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
-from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, inline, jit, rhs
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit, rhs
 
 __all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
@@ -111,6 +111,9 @@ def _to_assumed(src, row, dst, drow, phi, off, nb_):
             dst[drow, base + i] = acc
 
 
+_call_to_assumed = by_symbol(_to_assumed, "amm.compiled._to_assumed")
+
+
 @inline
 def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
     """DOP853's combined 5th/3rd-order error estimate of a step, in the tolerance norm, with
@@ -124,9 +127,9 @@ def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
             a3 += _E3[j] * k[j, i]
         err[0, i] = a5
         err[1, i] = a3
-    _to_assumed(ys, _NEW, phys, _PNEW, phi, off, nb_)
-    _to_assumed(err, 0, phys, _P5, phi, off, nb_)
-    _to_assumed(err, 1, phys, _P3, phi, off, nb_)
+    _call_to_assumed(ys, _NEW, phys, _PNEW, phi, off, nb_)
+    _call_to_assumed(err, 0, phys, _P5, phi, off, nb_)
+    _call_to_assumed(err, 1, phys, _P3, phi, off, nb_)
     e5 = 0.0
     e3 = 0.0
     for i in range(m):
@@ -206,7 +209,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     off = n - 2 * nb_
     phys = np.zeros((4, n))
     err = np.zeros((2, n))
-    _to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
+    _call_to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
     call_rhs(kernel, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
