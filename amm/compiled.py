@@ -205,7 +205,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     # change of coordinates (amm.systems, VARIANT_MODAL) keeps the step sequence
     basis = ints[I_BASIS]
     nb_ = ints[I_N] if basis >= 0 else 0
-    phi = ops[max(basis, 0)]
+    phi = ops[basis if basis >= 0 else 0]  # (an int max() compiles an overload of its own)
     off = n - 2 * nb_
     phys = np.zeros((4, n))
     err = np.zeros((2, n))

@@ -28,6 +28,7 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -234,13 +235,19 @@ def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
     """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs), with
     the free oscillation scaled by ``rho`` (1: exact; s ≥ ½ when ``rho`` < 1)."""
     c = np.zeros(6)
-    _call_coefficients(float(s), float(rho), c)
+    _python_coefficients()(float(s), float(rho), c)
     return c
 
 
-@jit(nb.void(_F, _F, _VEC), refcounts=False)
 def _call_coefficients(s, rho, c):
     _coefficients(s, math.cos(s), math.sin(s), rho, c)
+
+
+@functools.cache
+def _python_coefficients():
+    """:func:`_call_coefficients` compiled on first use: no maneuver path calls it, so a run
+    does not pay its compile (~0.035 s)."""
+    return jit(nb.void(_F, _F, _VEC), refcounts=False)(_call_coefficients)
 
 
 @_lean(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC, _MAT))
@@ -398,6 +405,9 @@ _call_general_load = by_symbol(_general_load, "amm.exponential._general_load")
 # stages 2–5, the result, and the check at ¾ of the step
 _STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0, 0.75])
 _STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
+# loads each stage combines: N1 … N(s+1), at most the five of the step (an int min() would
+# compile an overload of its own)
+_STAGE_LOADS = np.array([1, 2, 3, 4, 5, 5])
 _CHECK = 0.75
 
 
@@ -421,7 +431,7 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
     _call_step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
     _call_step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
     _call_step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
-    table[:] = 0.0
+    # the entries of ``table`` not set here stay the zeros it was allocated with
     for r in range(2):
         for k in range(omega.size):
             # rows of ``half`` hold θ^j φ_j(θhL) at θ = ½, so φ_j(½hL) = 2^j × row j
@@ -566,7 +576,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 b = modal[0, m + k]
                 x = prop[p, 0, k] * a + prop[p, 1, k] * b
                 v = prop[p, 0, k] * b - prop[p, 2, k] * a
-                for j in range(min(s + 1, 5)):
+                for j in range(_STAGE_LOADS[s]):
                     g = h * loads[j, k]
                     x += table[s, j, 0, k] * g
                     v += table[s, j, 1, k] * g
