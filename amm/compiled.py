@@ -27,8 +27,8 @@ import numba as nb
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
-from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
-from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit, rhs
+from ._codes import I_BASIS, I_N, I_VARIANT, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit, rhs, variant_entry
 
 __all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
@@ -182,7 +182,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ``tip2 · y[i2:i2 + tip2.size]``. The first step is ``h_start`` (> 0: :func:`initial_step`
     at a segment's start, the step a previous chunk ended with when resuming, with
     ``rejected_before``, whether its last step attempt was rejected). At most ``max_steps``
-    steps are taken.
+    steps are taken. ``kernel`` is :func:`amm.kernels.rhs_address`, kept for the callers: the
+    integrator calls the variant's compiled entry (:func:`amm.kernels.variant_entry`), which
+    is what :func:`amm.kernels.rhs` dispatches to.
 
     Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations, y_stop, h_next,
     rejected_last)``: rows of ``y_out`` past ``filled`` are unset because the call stopped at
@@ -212,7 +214,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     _call_to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
-    call_rhs(kernel, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
+    entry = variant_entry(ints[I_VARIANT])
+    call_rhs(entry, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
     evaluations = 1
     h = h_start
 
@@ -244,7 +247,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while s <= last:
             target = _NEW if s == _STAGES else _STAGE
             _combine(ys, k, s, h, target)
-            call_rhs(kernel, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
+            call_rhs(entry, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
             if s == _STAGES:
                 evaluations += _STAGES
                 error = _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_)

@@ -36,8 +36,8 @@ import numba as nb
 import numpy as np
 import scipy.linalg
 
-from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit
+from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
+from .kernels import SYSTEM_TYPES, by_symbol, call_hub_rates, call_rhs, jit, variant_entry
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -339,7 +339,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
     inlined into the integrator at numba's IR level it cost ~0.5 s more cold compile and
     ran ~1.7× slower (n = 5)."""
     m = mu.size
-    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    rate, third = call_hub_rates(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     free = ints[I_FREE] != 0
     if free:
         rate = 0.0
@@ -385,12 +385,14 @@ _call_to_physical = by_symbol(_to_physical, "amm.exponential._to_physical")
                _MAT, _MAT, _MAT, _VEC, _I))
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
                   positions, velocities, work, physical, derivative, accel, kernel):
-    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
-    N = ΨᵀM0ẍ + μξ, ``kernel`` = :func:`amm.kernels.rhs_address`. Compiled on its own:
+    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the variant's entry
+    (:func:`amm.kernels.variant_entry`; ``kernel``, :func:`amm.kernels.rhs_address`, is kept
+    for the callers), N = ΨᵀM0ẍ + μξ. Compiled on its own:
     inlined, it doubled the integrator's compile time."""
     m = mu.size
     _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
-    call_rhs(kernel, t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
+    call_rhs(variant_entry(ints[I_VARIANT]), t, physical, 0, derivative, 0, ints, reals, ops,
+             vecs, work)
     for i in range(m):
         accel[i] = derivative[0, velocities[i]]
     for i in range(m):
@@ -473,10 +475,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
 
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
-    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike; ``kernel``
-    is :func:`amm.kernels.rhs_address` (the full model's load calls the compiled ``rhs``
-    there). Every work array is a 2-D ``np.zeros`` or a row or reshape of one, so numba
-    compiles one allocation for both integrators (docs/guide/performance.md).
+    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike, and so is
+    ``kernel`` (:func:`amm.kernels.rhs_address`): the full model's load calls the variant's
+    compiled entry (:func:`amm.kernels.variant_entry`). Every work array is a 2-D
+    ``np.zeros`` or a row or reshape of one, so numba compiles one allocation for both
+    integrators (docs/guide/performance.md).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
      lean_flag, memory) = split

@@ -8,11 +8,15 @@ operators, a handful of dot products and no allocation. The equations are those 
 
 All runs pass the same argument types — ``system = (ints, reals, ops, vecs)`` with an int64
 vector, a float64 vector, a float64 (k, n, n) stack and a float64 (k, n) stack — so numba
-compiles one specialization for every model. The model variant is dispatched once at the
-entry of each call; the loops themselves carry no flags. The variant bodies are inlined into
-:func:`rhs` at numba's IR level and :func:`rhs` is compiled without reference counting
-(:func:`jit`): what a call costs is then the algebra (measured, n = 5: 34 ns modal, 45 ns
-assumed-mode simplified, against 158 ns before).
+compiles one specialization for every model. Each variant is a compiled function of its own
+with :func:`rhs`'s signature, compiled without reference counting (:func:`jit`); the
+integrators call the variant's entry directly (:func:`variant_entry`, :func:`call_rhs`), and
+:func:`rhs` only dispatches to it, for Python and other callers. The loops carry no flags and
+what a call costs is the algebra (measured, n = 5 through the address as the integrators call
+it: 42 ns modal, 53 ns assumed-mode simplified, against 158 ns before any of this). The
+variants used to be inlined into :func:`rhs` at numba's IR level: numba's inliner copies a
+callee's IR twice per call site, and with the hub motion compiled once (:func:`hub_rates`)
+instead of inlined into each, the variants compiled apart cost ~0.3 s less cold compile.
 
 The default simplified variant, ``VARIANT_MODAL``, integrates the clamped modes q2 = Φη
 (ΦᵀM2Φ = I, ΦᵀK2Φ = Λ): M2⁻¹K2 is diagonal there and M2⁻¹G becomes ΦᵀGΦ, so a call does
@@ -33,7 +37,8 @@ from numba.extending import intrinsic
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
-           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address", "by_symbol"]
+           "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address", "by_symbol",
+           "hub_rates", "call_hub_rates", "variant_entry"]
 
 from ._codes import (
     I_FREE,
@@ -94,7 +99,8 @@ RHS_SIG = nb.void(nb.float64, _MAT, nb.int64, _MAT, nb.int64, *SYSTEM_TYPES, _MA
 @intrinsic
 def call_rhs(typingctx, address, t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """``rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work)`` through ``address``, the
-    one :func:`rhs_address` returns: how the integrators call the right-hand side.
+    one :func:`rhs_address` or :func:`variant_entry` returns: how the integrators call the
+    right-hand side.
 
     A compiled caller of :func:`rhs` itself links a copy of its code, which LLVM optimizes
     and emits again in every caller (0.3–0.5 s of cold compile each, three callers); through
@@ -179,9 +185,47 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
     return 0.0, 0.0, 0.0
 
 
+@jit(nb.types.UniTuple(nb.float64, 2)(nb.int64, nb.float64, nb.float64, nb.float64),
+     refcounts=False, wrapper=False)
+def hub_rates(kind, p0, p1, t):
+    """(θ̇, θ̈) of the prescribed spin-up, or (0, torque) for the torque slew: what the
+    right-hand sides take from :func:`hub_motion`, compiled once for all of them (inlined,
+    its branches and trigonometry cost ~0.08 s of cold compile in each caller)."""
+    rate = 0.0
+    third = 0.0
+    if kind == PROFILE_SPIN_UP:
+        wf, tf = p0, p1
+        if t <= tf:
+            arg = 2.0 * math.pi * t / tf
+            rate = wf * t / tf - wf / (2.0 * math.pi) * math.sin(arg)
+            third = wf / tf * (1.0 - math.cos(arg))
+        else:
+            rate = wf
+    elif t <= p1:
+        third = p0 * math.sin(2.0 * math.pi * t / p1)
+    return rate, third
+
+
+call_hub_rates = by_symbol(hub_rates, "amm.kernels.hub_rates")
+
+
 @inline
-def _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
+def _hub(t, ys, yr, ints, reals):
+    """(θ̇, the hub row's third argument, free, where the elastic state starts, n): θ̇ from the
+    state for a free hub, from the prescribed profile otherwise."""
+    free, n = ints[I_FREE] != 0, ints[I_N]
+    rate, third = call_hub_rates(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    h = 0
+    if free:
+        rate = ys[yr, 1]
+        h = 2
+    return rate, third, free, h, n
+
+
+@jit(RHS_SIG, refcounts=False, wrapper=False)
+def _simplified(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """ops = (M2⁻¹G, M2⁻¹K2, G), vecs = (c2 = M2⁻¹V2ᵀ, K2 c2); G = M2 − cD."""
+    rate, third, free, h, n = _hub(t, ys, yr, ints, reals)
     q0, u0 = h, h + n
     w2 = rate * rate
     qw = wu = cw = 0.0
@@ -209,9 +253,10 @@ def _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, 
         out[row, u0 + i] = work[0, i] - vecs[0, i] * accel
 
 
-@inline
-def _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
+@jit(RHS_SIG, refcounts=False, wrapper=False)
+def _full(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """ops = (G, M1, M1⁻¹R, M1⁻¹K1, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, R, Rᵀ); vecs = (c2, M1⁻¹V1ᵀ, V1, V2)."""
+    rate, third, free, h, n = _hub(t, ys, yr, ints, reals)
     p0, v0, q0, u0 = h, h + n, h + 2 * n, h + 3 * n
     for i in range(n):
         s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = s8 = s9 = s10 = 0.0
@@ -273,12 +318,13 @@ def _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
         out[row, u0 + i] = work[5, i] - work[8, i] * accel
 
 
-@inline
-def _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n):
+@jit(RHS_SIG, refcounts=False, wrapper=False)
+def _quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """q1 = θ̇² Φ diag(1/(λ − θ̇²)) ΦᵀV1ᵀ (the centrifugal stretch), u1 = 0.
 
     ops = (G, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, Rᵀ, M1, Φ); vecs = (c2, V1, V2, ΦᵀV1ᵀ, λ).
     """
+    rate, third, free, h, n = _hub(t, ys, yr, ints, reals)
     q0, u0 = h, h + n
     w2 = rate * rate
     for k in range(n):
@@ -324,8 +370,8 @@ def _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h
         out[row, u0 + i] = work[1, i] - work[3, i] * accel
 
 
-@inline
-def _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, k, nh):
+@jit(RHS_SIG, refcounts=False, wrapper=False)
+def _modal(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """The simplified model in clamped-mode coordinates, the k lowest modes integrated and the
     nh above them held quasi-static (nh = 0: VARIANT_MODAL; nh > 0: VARIANT_RESIDUAL).
 
@@ -338,6 +384,8 @@ def _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, k, nh
     enter the hub row through Mθθ and the Coriolis term, solved by two fixed-point passes
     (their weight there is ~1e-6 of J, so the second pass is at round-off).
     """
+    rate, third, free, h, k = _hub(t, ys, yr, ints, reals)
+    nh = ints[I_HIGH]
     q0, u0 = h, h + k
     w2 = rate * rate
     inertia = reals[R_SCHUR0]
@@ -378,31 +426,66 @@ def _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, k, nh
         out[row, u0 + i] = work[0, i] - vecs[1, i] * accel
 
 
+_call_modal = by_symbol(_modal, "amm.kernels._modal")
+_call_simplified = by_symbol(_simplified, "amm.kernels._simplified")
+_call_full = by_symbol(_full, "amm.kernels._full")
+_call_quasi_static = by_symbol(_quasi_static, "amm.kernels._quasi_static")
+
+
 @jit(RHS_SIG, refcounts=False)
 def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """State derivative ``out[row] = f(t, ys[yr])``; ``work`` is (WORK_ROWS, n) scratch.
 
     States and derivatives are rows of 2-D buffers, so no array view is made per call.
     """
-    variant, free, n = ints[I_VARIANT], ints[I_FREE] != 0, ints[I_N]
-    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
-    h = 0
-    if free:
-        rate = ys[yr, 1]
-        h = 2
+    variant = ints[I_VARIANT]
     if variant == VARIANT_MODAL or variant == VARIANT_RESIDUAL:
-        _modal(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n, ints[I_HIGH])
+        _call_modal(t, ys, yr, out, row, ints, reals, ops, vecs, work)
     elif variant == VARIANT_SIMPLIFIED:
-        _simplified(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
+        _call_simplified(t, ys, yr, out, row, ints, reals, ops, vecs, work)
     elif variant == VARIANT_FULL:
-        _full(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
+        _call_full(t, ys, yr, out, row, ints, reals, ops, vecs, work)
     elif variant == VARIANT_QUASI_STATIC:
-        _quasi_static(rate, third, free, ys, yr, out, row, reals, ops, vecs, work, h, n)
+        _call_quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work)
+
+
+by_symbol(rhs, "amm.kernels.rhs")
+
+
+_ENTRIES = ((VARIANT_MODAL, "amm.kernels._modal"), (VARIANT_RESIDUAL, "amm.kernels._modal"),
+            (VARIANT_SIMPLIFIED, "amm.kernels._simplified"), (VARIANT_FULL, "amm.kernels._full"),
+            (VARIANT_QUASI_STATIC, "amm.kernels._quasi_static"))
+
+
+@intrinsic
+def variant_entry(typingctx, variant):
+    """The address of the compiled right-hand side of ``variant`` (``ints[I_VARIANT]``), for
+    :func:`call_rhs`: the integrators call the variant's own entry, not :func:`rhs`, which
+    only dispatches to it (one call per evaluation, as before the variants were compiled
+    apart). Unknown variants give :func:`rhs`'s address (which writes nothing)."""
+    if not isinstance(variant, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        fnty = context.call_conv.get_function_type(types.void, RHS_SIG.args)
+        i64 = context.get_value_type(types.int64)
+        value = context.cast(builder, args[0], signature.args[0], types.int64)
+        address = builder.ptrtoint(
+            cgutils.get_or_insert_function(builder.module, fnty, "amm.kernels.rhs"), i64)
+        for code, name in _ENTRIES:
+            entry = builder.ptrtoint(cgutils.get_or_insert_function(builder.module, fnty, name),
+                                     i64)
+            address = builder.select(builder.icmp_signed("==", value, i64(code)), entry,
+                                     address)
+        return address
+
+    return types.int64(variant), codegen
 
 
 def rhs_address() -> int:
     """Where the compiled :func:`rhs` starts in this process (numba's calling convention), for
-    :func:`call_rhs`: the integrators take it as their ``kernel`` argument. Valid for the life
-    of the process only: ask again in each process, never store it with a system."""
+    :func:`call_rhs`: the integrators' ``kernel`` argument (they call the variant's own entry,
+    :func:`variant_entry`, which :func:`rhs` dispatches to). Valid for the life of the process
+    only: ask again in each process, never store it with a system."""
     result = rhs.overloads[rhs.signatures[0]]
     return result.library.get_pointer_to_function(result.fndesc.llvm_func_name)
