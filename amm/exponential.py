@@ -407,9 +407,6 @@ _call_general_load = by_symbol(_general_load, "amm.exponential._general_load")
 # stages 2–5, the result, and the check at ¾ of the step
 _STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0, 0.75])
 _STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
-# loads each stage combines: N1 … N(s+1), at most the five of the step (an int min() would
-# compile an overload of its own)
-_STAGE_LOADS = np.array([1, 2, 3, 4, 5, 5])
 _CHECK = 0.75
 
 
@@ -579,7 +576,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 b = modal[0, m + k]
                 x = prop[p, 0, k] * a + prop[p, 1, k] * b
                 v = prop[p, 0, k] * b - prop[p, 2, k] * a
-                for j in range(_STAGE_LOADS[s]):
+                # N1 … N(s+1), at most the step's five (an int min() would compile an
+                # overload of its own; a lookup table hid the bound from LLVM: 5 % slower)
+                for j in range(s + 1 if s < 5 else 5):
                     g = h * loads[j, k]
                     x += table[s, j, 0, k] * g
                     v += table[s, j, 1, k] * g
