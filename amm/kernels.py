@@ -324,7 +324,14 @@ def _quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work):
 
     ops = (G, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, Rᵀ, M1, Φ); vecs = (c2, V1, V2, ΦᵀV1ᵀ, λ).
     """
-    rate, third, free, h, n = _hub(t, ys, yr, ints, reals)
+    # the hub motion inlined here rather than called (hub_rates): measured 96 against 98 ns
+    # per call (n = 5) for ~0.06 s more cold compile; the other variants show no difference
+    free, n = ints[I_FREE] != 0, ints[I_N]
+    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    h = 0
+    if free:
+        rate = ys[yr, 1]
+        h = 2
     q0, u0 = h, h + n
     w2 = rate * rate
     for k in range(n):
