@@ -37,7 +37,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, by_symbol, call_hub_rates, call_rhs, jit, variant_entry
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -339,7 +339,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
     inlined into the integrator at numba's IR level it cost ~0.5 s more cold compile and
     ran ~1.7× slower (n = 5)."""
     m = mu.size
-    rate, third = call_hub_rates(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     free = ints[I_FREE] != 0
     if free:
         rate = 0.0

@@ -14,9 +14,10 @@ integrators call the variant's entry directly (:func:`variant_entry`, :func:`cal
 :func:`rhs` only dispatches to it, for Python and other callers. The loops carry no flags and
 what a call costs is the algebra (measured, n = 5 through the address as the integrators call
 it: 42 ns modal, 53 ns assumed-mode simplified, against 158 ns before any of this). The
-variants used to be inlined into :func:`rhs` at numba's IR level: numba's inliner copies a
-callee's IR twice per call site, and with the hub motion compiled once (:func:`hub_rates`)
-instead of inlined into each, the variants compiled apart cost ~0.3 s less cold compile.
+variants used to be inlined into :func:`rhs` at numba's IR level, where numba's inliner
+copies a callee's IR twice per call site: compiled apart they cost ~0.25 s less cold compile
+(the hub motion inlined where a call of :func:`hub_rates` was measured slower, modal and
+quasi-static, and called where it was not).
 
 The default simplified variant, ``VARIANT_MODAL``, integrates the clamped modes q2 = Φη
 (ΦᵀM2Φ = I, ΦᵀK2Φ = Λ): M2⁻¹K2 is diagonal there and M2⁻¹G becomes ΦᵀGΦ, so a call does
@@ -189,8 +190,9 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
      refcounts=False, wrapper=False)
 def hub_rates(kind, p0, p1, t):
     """(θ̇, θ̈) of the prescribed spin-up, or (0, torque) for the torque slew: what the
-    right-hand sides take from :func:`hub_motion`, compiled once for all of them (inlined,
-    its branches and trigonometry cost ~0.08 s of cold compile in each caller)."""
+    right-hand sides take from :func:`hub_motion`, compiled once for the variants where the
+    call costs nothing measurable (inlined, its branches and trigonometry cost ~0.06 s of
+    cold compile in each caller)."""
     rate = 0.0
     third = 0.0
     if kind == PROFILE_SPIN_UP:
@@ -325,7 +327,7 @@ def _quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     ops = (G, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, Rᵀ, M1, Φ); vecs = (c2, V1, V2, ΦᵀV1ᵀ, λ).
     """
     # the hub motion inlined here rather than called (hub_rates): measured 96 against 98 ns
-    # per call (n = 5) for ~0.06 s more cold compile; the other variants show no difference
+    # per call (n = 5) for ~0.06 s more cold compile; _simplified and _full show none
     free, n = ints[I_FREE] != 0, ints[I_N]
     _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     h = 0
@@ -391,7 +393,14 @@ def _modal(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     enter the hub row through Mθθ and the Coriolis term, solved by two fixed-point passes
     (their weight there is ~1e-6 of J, so the second pass is at round-off).
     """
-    rate, third, free, h, k = _hub(t, ys, yr, ints, reals)
+    # the hub motion inlined, as in _quasi_static (measured: DOP853 n = 5 1.8 % slower with
+    # hub_rates called)
+    free, k = ints[I_FREE] != 0, ints[I_N]
+    _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
+    h = 0
+    if free:
+        rate = ys[yr, 1]
+        h = 2
     nh = ints[I_HIGH]
     q0, u0 = h, h + k
     w2 = rate * rate
