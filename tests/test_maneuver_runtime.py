@@ -61,6 +61,26 @@ def test_the_scipy_reference_has_a_step_budget_too():
     assert run.t_s.size >= 1 and np.all(np.isfinite(run.tip_deflection_m))
 
 
+@pytest.mark.parametrize("method", ["exponential", "compiled"])
+def test_a_run_failing_past_small_deflection_theory_says_so(method):
+    # 2e4 N·m swings the 10 m beam's tip through ~18 m before the full model's step collapses
+    # (t ≈ 0.93 s): the reason must say the tip had left the theory, with the deflection
+    run = simulate(PAPER_SATELLITE, TorqueSlew(2e4, 15.0), "foam", 2.0, full=True, modes=2,
+                   method=method)
+    assert run.status == "failed" and run.stop_reason.startswith("step size collapsed")
+    peak = float(np.max(np.abs(run.tip_deflection_m)))
+    assert peak > 0.3 * PAPER_SATELLITE.length
+    assert f"the tip had reached {peak:.3g} m" in run.stop_reason
+    assert "beyond small-deflection beam theory (0.3 L)" in run.stop_reason
+
+
+def test_a_failure_within_small_deflection_theory_gives_only_its_reason():
+    run = simulate(PAPER_SATELLITE, TorqueSlew(300.0, 15.0), "foam", 40.0, max_steps=1000)
+    assert run.status == "failed"
+    assert run.stop_reason.startswith("step budget of 1000 steps exhausted")
+    assert "small-deflection" not in run.stop_reason
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("run", [
     ["--integrator", "compiled", "--modes", "40", "--t-end", "1000"],
@@ -69,10 +89,13 @@ def test_the_scipy_reference_has_a_step_budget_too():
 def test_sigint_during_a_compiled_run_exits_130_without_traceback(run):
     # both runs last well over a minute: the signal lands inside the integration
     env = dict(os.environ)
+    # a test run started in the background (`pytest &`) ignores SIGINT, and so would the
+    # child it starts, which then ran to its end with exit 0: give it the default handling
     proc = subprocess.Popen(
         [sys.executable, "-m", "compare.cli.app", "simulate", "torque", "--model", "foam",
          *run, "--max-steps", "100000000"],
-        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     time.sleep(8.0)  # imports, cache load, then well inside the integration
     proc.send_signal(signal.SIGINT)
     out, err = proc.communicate(timeout=60)
@@ -129,3 +152,35 @@ def test_start_bench_measures_cold_and_warm_processes():
     assert start.specializations == {"amm.kernels.rhs": 1, "amm.compiled.integrate": 1,
                                      "amm.exponential.integrate": 1}
     assert start.numpy_cpu_s < start.warm_cpu_s < start.cold_cpu_s
+
+
+def test_ctrl_c_after_a_runs_last_chunk_is_not_swallowed():
+    # the slow SIGINT test once ended with exit 0: a Ctrl-C landing after the last chunk's
+    # delivery only set the flag, the handlers were restored, and the command ran on
+    import amm.runs
+
+    # Python's own SIGINT handling, whatever this test process inherited (`pytest &` ignores
+    # SIGINT)
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with amm.runs._interrupts_between_chunks() as deliver:
+                deliver()
+                os.kill(os.getpid(), signal.SIGINT)  # the run's wrap-up, after its last chunk
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+def test_a_sigterm_handler_that_returns_is_called_once():
+    import amm.runs
+
+    calls = []
+    previous = signal.signal(signal.SIGTERM, lambda number, frame: calls.append(number))
+    try:
+        with amm.runs._interrupts_between_chunks() as deliver:
+            os.kill(os.getpid(), signal.SIGTERM)
+            deliver()
+            deliver()  # the next chunk: nothing new arrived
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert calls == [signal.SIGTERM]

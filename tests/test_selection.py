@@ -2,6 +2,7 @@
 its estimate is within a factor 10 of the true error, and only what is needed is built."""
 
 import json
+import re
 from dataclasses import replace
 
 import numpy as np
@@ -93,6 +94,20 @@ def test_stubby_beam_needs_the_axial_field_and_gets_it():
     assert np.min(np.abs(np.array(simplified.value["frequencies_hz"][0]) - axial_hz)) \
         / axial_hz > 0.05
     assert analysis.rtol == 1e-4
+    # the note names the mode the simplified model lacks instead of calling the rank-wise
+    # gap (~1: the 3rd frequency is the axial mode's) a change of the frequencies
+    note = next(n for n in answer.model.notes if n.startswith("axial field included"))
+    lacks = re.search(r"the lowest at ([0-9.]+) Hz, 0 rad/s", note)
+    assert lacks and abs(float(lacks.group(1)) / axial_hz - 1) < 1e-3
+    moved = float(re.search(r"the modes both have move by ([0-9.e+-]+)", note).group(1))
+    assert moved < 1e-3  # at rest the Coriolis coupling is off: the bending modes stay put
+
+
+def test_the_paper_beam_axial_effect_is_a_shift_of_the_same_modes():
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [1.0], 5, 1e-6,
+                             full=False)
+    axial = next(x for x in answer.model.left_out if x.what == "axial field (full model)")
+    assert f"it changes the lowest 5 modes by {axial.effect:.1e}" in axial.justification
 
 
 def test_explicit_model_wins_and_is_still_estimated():
@@ -101,6 +116,20 @@ def test_explicit_model_wins_and_is_still_estimated():
     assert answer.model.explicit and answer.model.size == 5
     assert not answer.met  # the paper's n = 5 is 8e-4 off at 5 rad/s
     assert 1e-4 < answer.estimated_error < 1e-2
+
+
+@pytest.mark.parametrize("elements, count", [(1, 1), (1, 2), (3, 5), (5, 3), (7, 4)])
+def test_an_explicit_coarse_or_odd_mesh_is_estimated_not_compared_with_itself(elements,
+                                                                              count):
+    # NE = 1 was once "checked" against max(NE // 2, 1) = 1 itself: round-off reported as the
+    # error of a mesh 56 % off; ⌊NE/2⌋ with fewer than `count` modes refused the request; and an
+    # odd NE divided by 15 as if halved exactly. The estimate must bracket the true error.
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [1.0], count, 1e-6,
+                             elements=elements, full=False)
+    assert answer.model.route == "fe" and answer.model.size == elements
+    true = true_error(answer, fe_reference(PAPER_SCENE, "in", "foam", 1.0, count))
+    assert true > 1e-4  # so coarse that round-off cannot pass for the estimate
+    assert true / 3 <= answer.estimated_error <= 3 * true
 
 
 def test_unreachable_tolerance_is_refused_with_the_reason():
@@ -116,6 +145,19 @@ def test_tlam_critical_speed_is_the_first_cantilever_frequency():
     assert abs(answer.value["critical_speed_rad_s"] / exact - 1) <= 1e-9
     assert select_critical_speed(PAPER_SCENE, "out", "tlam", 1e-6).value[
         "critical_speed_rad_s"] is None
+
+
+@pytest.mark.parametrize("elements", [1, 5, 7])
+def test_an_explicit_coarse_mesh_critical_speed_is_estimated(elements):
+    # NE = 1 once failed with "elements must be in [1, 12000], got 0" (its half mesh), and an
+    # odd NE was divided by 15 as if halved exactly; the exact TLAM value is the first
+    # cantilever frequency. Measured estimate/true: 0.96, 0.91, 0.96.
+    exact = 1.8751040687119611**2 * np.sqrt(PAPER_SCENE.bending_stiffness
+                                            / (PAPER_SCENE.mass_per_length * 10.0**4))
+    answer = select_critical_speed(PAPER_SCENE, "in", "tlam", 1e-6, elements=elements)
+    true = abs(answer.value["critical_speed_rad_s"] / exact - 1)
+    assert answer.model.size == elements and true > 1e-6
+    assert true / 2 <= answer.estimated_error <= 2 * true
 
 
 SMALL = """[beam]

@@ -81,10 +81,21 @@ def _accuracy_line(payload: dict) -> str:
             f"{record.get('n', record.get('NE'))}")
     if not payload["met"]:
         line += (f"\nNOT MET: total estimated error {payload['total_estimated_error']:.1e} > "
-                 f"{payload['tolerance']:.1e}" + (" (the simplified model leaves out the axial "
-                                                  "field: --full, or flexsat run)"
-                                                  if left else ""))
+                 f"{payload['tolerance']:.1e}" + _advice(payload["error_budget"],
+                                                        record["explicit"], record["route"]))
     return line
+
+
+def _advice(budget: dict, explicit: bool, route: str) -> str:
+    """What to change, for the largest part of a missed error budget ('' when unknown)."""
+    parts = {k: v for k, v in budget.items() if v is not None}
+    largest = max(parts, key=parts.get) if parts else None
+    if largest == "axial_field":
+        return " (the simplified model leaves out the axial field: --full, or flexsat run)"
+    if largest == "discretization" and explicit:
+        flag = "--modes" if route == "amm" else "--elements"
+        return f" (too coarse a model: drop {flag} and the tolerance chooses it, or give more)"
+    return ""
 
 
 def _critical(args: argparse.Namespace) -> str:
@@ -170,7 +181,7 @@ def _campbell(args: argparse.Namespace) -> str:
     if args.count < 1:
         raise UsageError(f"flexsat: error: count must be an integer >= 1, got {args.count}")
 
-    chosen = {}
+    chosen, fallback = {}, {}
 
     def run(method: str):
         # the model is chosen for --rtol at both ends of the sweep (explicit sizes win);
@@ -185,10 +196,11 @@ def _campbell(args: argparse.Namespace) -> str:
 
         try:
             answer = choose(args.modes if method == "amm" else None)
-        except SelectionError:
+        except SelectionError as exc:
             if args.rtol is not None or method != "amm":
                 raise
             answer = choose(5)
+            fallback[method] = str(exc)
         chosen[method] = answer
         if method == "fe":
             beam = fe_beam(scene_of(args), args.plane)
@@ -221,12 +233,17 @@ def _campbell(args: argparse.Namespace) -> str:
              f"[{speeds.min():g}, {speeds.max():g}] rad/s, modes tracked by MAC (lowest "
              f"neighbour MAC {data.neighbour_mac.min():.4f}); {data.accuracy}"]
     for method, answer in chosen.items():
-        lines.append(f"{method} model {answer.model.label()} "
-                     f"({'explicit' if answer.model.explicit else 'chosen'}): estimated error "
+        how = ("fallback" if method in fallback
+               else "explicit" if answer.model.explicit else "chosen")
+        lines.append(f"{method} model {answer.model.label()} ({how}): estimated error "
                      f"{answer.estimated_error:.1e} relative at the ends of the sweep "
                      f"(tolerance {answer.tolerance:.1e})"
-                     + ("" if answer.met else " NOT MET: give --rtol to refuse instead, or "
-                        "use the fe route"))
+                     + ("" if answer.met else " NOT MET" + (
+                         " (no assumed-mode basis reaches the tolerance over this sweep, so "
+                         "the paper's n = 5 is drawn: --method fe)" if method in fallback
+                         else _advice({"discretization": answer.estimated_error,
+                                       **answer.budget},
+                                      answer.model.explicit, answer.model.route))))
     if data.neighbour_mac.min() < 0.9:
         step, mode = np.unravel_index(np.argmin(data.neighbour_mac), data.neighbour_mac.shape)
         lines.append(f"warning: mode tracking is ambiguous between {data.omega_rad_s[step]:.6g} "
@@ -256,18 +273,26 @@ def _modes(args: argparse.Namespace) -> str:
     from compare.output.files import atomic_path, check_destinations
     from compare.routes import fe_payloads
     from compare.scenes.beam_scene import fe_beam
+    from compare.selection import commands
 
     check_destinations({"--vtu": args.vtu})
     check_route_sizes(args)
-    beam = fe_beam(_spin_checked(args, args.omega, "--omega"), args.plane)
+    scene = _spin_checked(args, args.omega, "--omega")
+    beam = fe_beam(scene, args.plane)
     if not str(args.vtu).endswith(".vtu"):
         raise UsageError(f"--vtu must name a .vtu file, got {str(args.vtu)!r}")
+    # the mesh the tolerance chooses (or the one given), with the estimate of its frequencies
+    spectrum = commands.frequencies_payload(scene, "fe", args.plane, args.model, args.omega,
+                                            args.count, rtol=_rtol(args), modes=None,
+                                            elements=args.elements, hub="prescribed",
+                                            full=args.full)
     with atomic_path(args.vtu) as tmp:
         payload = fe_payloads.write_modes(tmp, beam, args.omega, args.model, args.count,
-                                          args.elements, full=args.full)
+                                          spectrum["model_record"]["NE"], full=args.full)
     model = f"{args.model} full-model" if args.full else args.model
+    hz = ", ".join(f"{f:.6g}" for f in spectrum["frequencies_hz"])
     return (f"wrote {payload['count']} {model} mode shapes at {args.omega:g} rad/s to "
-            f"{args.vtu}")
+            f"{args.vtu}: {hz} Hz\n{_accuracy_line(spectrum)}")
 
 
 def _rtol_option(parser: argparse.ArgumentParser) -> None:
@@ -329,4 +354,5 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--count", type=int, default=5, metavar="K")
     p.add_argument("--vtu", required=True, metavar="FILE.vtu")
     full_option(p)
+    _rtol_option(p)
     p.set_defaults(run=_modes)

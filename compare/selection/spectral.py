@@ -155,10 +155,23 @@ def _fe_select(scene, plane, model, speeds, count, rtol, full):
 
 
 def _fe_estimate(scene, plane, model, speeds, count, elements, full):
-    """Richardson estimate of an explicit mesh: (coarse − fine)/15 with half the elements."""
-    results, fine = fe_spectrum(scene, plane, model, speeds, count, elements, full)
-    _, coarse = fe_spectrum(scene, plane, model, speeds, count, max(elements // 2, 1), full)
-    return results, max(relative_gap(coarse, fine, _scale(scene)) / 15.0, ROUNDOFF_FLOOR)
+    """Richardson estimate (eigenvalue error ∝ h⁴) of the mesh of ``elements`` elements.
+
+    Against the mesh of ⌊NE/2⌋ elements, r = NE/⌊NE/2⌋ ≥ 2: error ≈ (coarse − fine)/(r⁴ − 1).
+    A mesh too coarse to halve — NE = 1, or ⌊NE/2⌋ elements holding fewer than ``count``
+    bending modes (2 per element) — is checked against 2·NE instead: its own error is then
+    ≈ (coarse − fine)·16/15. Comparing a mesh with itself would report round-off as the error.
+    """
+    results, lam = fe_spectrum(scene, plane, model, speeds, count, elements, full)
+    half = elements // 2
+    if half >= 1 and 2 * half >= count:
+        _, coarse = fe_spectrum(scene, plane, model, speeds, count, half, full)
+        ratio = elements / half
+        estimate = relative_gap(coarse, lam, _scale(scene)) / (ratio**4 - 1.0)
+    else:
+        _, fine = fe_spectrum(scene, plane, model, speeds, count, 2 * elements, full)
+        estimate = relative_gap(lam, fine, _scale(scene)) * 16.0 / 15.0
+    return results, max(estimate, ROUNDOFF_FLOOR)
 
 
 def _value(results, speeds, plane, hub, model, count) -> dict:
@@ -302,7 +315,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     budget: dict = {}
     notes: list[str] = []
     if full is None and scene.axial_known:
-        effect = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
         if effect is None:
             notes.append("axial field effect could not be measured (assumed-mode route "
                          "refuses this structure); left out unbounded")
@@ -316,20 +329,18 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
                     f"{kind} plane {plane}: the axial field changes the answer by "
                     f"{effect:.1e} > rtol {rtol:g}, and no full model meets it ("
                     + "; ".join(reasons) + ")")
-            notes.append(f"axial field included: it changes the lowest {count} modes by "
-                         f"{effect:.1e} (simplified {first[0]} {first[1]} against full)")
+            notes.append(f"axial field included: {detail} (simplified {first[0]} "
+                         f"{first[1]} against full)")
         else:
             left_out.append(LeftOut("axial field (full model)", effect,
                                     f"measured: full against simplified, both with the chosen "
-                                    f"basis, changes the lowest {count} modes by {effect:.1e}"
-                                    f" <= {SAFETY:g} rtol"))
+                                    f"basis: {detail} <= {SAFETY:g} rtol"))
             budget["axial_field"] = effect
     elif full is False and scene.axial_known and measure_axial:
-        effect = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
         left_out.append(LeftOut("axial field (full model)", effect,
-                                "simplified model asked for; measured: full against "
-                                "simplified changes the lowest modes by "
-                                + ("an unknown amount" if effect is None else f"{effect:.1e}")))
+                                "simplified model asked for; measured, full against "
+                                "simplified: " + (detail or "an unknown amount")))
         if effect is not None:
             budget["axial_field"] = effect
     elif not scene.axial_known and not wants_full:
@@ -338,7 +349,9 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     route_used, size, estimate, results = chosen
     estimator = (f"n against 2n = {2 * size} (nested Rayleigh-Ritz bases, same assembly)"
                  if route_used == "amm" else
-                 "Richardson in NE against NE/2 (h^4), relative error of sqrt|omega^2|")
+                 "Richardson in NE against "
+                 + ("NE/2" if size >= 2 and 2 * (size // 2) >= count else "2 NE")
+                 + " (h^4), relative error of sqrt|omega^2|")
     record = ModelRecord(
         route=route_used, size=size,
         basis=("clamped-free cantilever modes" + (" + clamped-free rod modes" if wants_full
@@ -362,8 +375,9 @@ def _check_request(speeds, count) -> None:
         raise ValueError(f"count must be an integer >= 1, got {count!r}")
 
 
-def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> float | None:
-    """Relative change of the lowest ``count`` modes when the axial field is added.
+def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[float | None, str]:
+    """Relative change of the lowest ``count`` modes when the axial field is added, and what
+    it is in words (:func:`_axial_detail`; empty when it could not be measured).
 
     Measured with assumed modes on the chosen basis size (at least 8 modes so the rod basis
     resolves the low axial modes), full against simplified; for a sweep at its end speeds.
@@ -374,7 +388,38 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> float | No
     speeds = (speeds[0], speeds[-1]) if len(speeds) > 2 else speeds
     try:
         _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, False)
-        _, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
+        results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
     except ValueError:
-        return None
-    return relative_gap(simplified, full, _scale(scene))
+        return None, ""
+    effect = relative_gap(simplified, full, _scale(scene))
+    return effect, _axial_detail(simplified, [r.eigenvalues_rad2_s2 for r in results],
+                                 speeds, count, effect)
+
+
+def _axial_detail(simplified, full_all, speeds, count: int, effect: float) -> str:
+    """What the axial field does to the lowest ``count`` modes, in words.
+
+    The effect compares the k-th lowest frequencies, which is the error of the simplified
+    answer; but when the full model has an axial mode among its lowest ``count``, that number
+    is a different mode's frequency, not a shift. Each simplified mode is therefore matched to
+    the nearest unused full one (√|ω²|): full modes left over are modes the simplified model
+    lacks, and the matched pairs give the shift of the others.
+    """
+    extra, moved = [], 0.0
+    for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
+        roots = np.sqrt(np.abs(np.asarray(every, float)))
+        used: set[int] = set()
+        for value in lows:
+            root = math.sqrt(abs(value))
+            free = [j for j in range(roots.size) if j not in used]
+            j = min(free, key=lambda i: abs(roots[i] - root))
+            used.add(j)
+            moved = max(moved, abs(roots[j] - root) / max(roots[j], np.finfo(float).tiny))
+        extra += [(roots[j] / (2 * math.pi), omega) for j in range(min(count, roots.size))
+                  if j not in used]
+    if not extra:
+        return f"it changes the lowest {count} modes by {effect:.1e}"
+    hz, omega = min(extra)
+    return (f"the full model's lowest {count} modes include axial ones the simplified model "
+            f"lacks (the lowest at {hz:.6g} Hz, {omega:g} rad/s), so the k-th frequencies "
+            f"differ by {effect:.1e}; the modes both have move by {moved:.1e}")
