@@ -137,6 +137,8 @@ def by_symbol(function, name: str):
     and this called, before any caller is; both live in one file, so numba's cache keeps or
     drops them together and a caller never meets a callee of another signature.
     """
+    if not hasattr(function, "overloads"):
+        return function  # NUMBA_DISABLE_JIT: plain Python calls
     (sig,) = function.nopython_signatures
     result = function.overloads[sig.args]
     ll.add_symbol(name, result.library.get_pointer_to_function(result.fndesc.llvm_func_name))
