@@ -27,8 +27,8 @@ import numba as nb
 import numpy as np
 from scipy.integrate._ivp import dop853_coefficients as _tableau
 
-from ._codes import I_BASIS, I_N, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
-from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, inline, jit, rhs
+from ._codes import I_BASIS, I_N, I_VARIANT, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit, rhs, variant_entry
 
 __all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
@@ -111,6 +111,9 @@ def _to_assumed(src, row, dst, drow, phi, off, nb_):
             dst[drow, base + i] = acc
 
 
+_call_to_assumed = by_symbol(_to_assumed, "amm.compiled._to_assumed")
+
+
 @inline
 def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
     """DOP853's combined 5th/3rd-order error estimate of a step, in the tolerance norm, with
@@ -124,9 +127,9 @@ def _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_):
             a3 += _E3[j] * k[j, i]
         err[0, i] = a5
         err[1, i] = a3
-    _to_assumed(ys, _NEW, phys, _PNEW, phi, off, nb_)
-    _to_assumed(err, 0, phys, _P5, phi, off, nb_)
-    _to_assumed(err, 1, phys, _P3, phi, off, nb_)
+    _call_to_assumed(ys, _NEW, phys, _PNEW, phi, off, nb_)
+    _call_to_assumed(err, 0, phys, _P5, phi, off, nb_)
+    _call_to_assumed(err, 1, phys, _P3, phi, off, nb_)
     e5 = 0.0
     e3 = 0.0
     for i in range(m):
@@ -179,7 +182,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     ``tip2 · y[i2:i2 + tip2.size]``. The first step is ``h_start`` (> 0: :func:`initial_step`
     at a segment's start, the step a previous chunk ended with when resuming, with
     ``rejected_before``, whether its last step attempt was rejected). At most ``max_steps``
-    steps are taken.
+    steps are taken. ``kernel`` is :func:`amm.kernels.rhs_address`, kept for the callers: the
+    integrator calls the variant's compiled entry (:func:`amm.kernels.variant_entry`), which
+    is what :func:`amm.kernels.rhs` dispatches to.
 
     Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations, y_stop, h_next,
     rejected_last)``: rows of ``y_out`` past ``filled`` are unset because the call stopped at
@@ -202,14 +207,15 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     # change of coordinates (amm.systems, VARIANT_MODAL) keeps the step sequence
     basis = ints[I_BASIS]
     nb_ = ints[I_N] if basis >= 0 else 0
-    phi = ops[max(basis, 0)]
+    phi = ops[basis if basis >= 0 else 0]  # (an int max() compiles an overload of its own)
     off = n - 2 * nb_
     phys = np.zeros((4, n))
     err = np.zeros((2, n))
-    _to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
+    _call_to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
     coeffs = np.zeros((7, n))
     y_out = np.zeros((t_out.size, n))
-    call_rhs(kernel, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
+    entry = variant_entry(ints[I_VARIANT])
+    call_rhs(entry, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
     evaluations = 1
     h = h_start
 
@@ -241,7 +247,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while s <= last:
             target = _NEW if s == _STAGES else _STAGE
             _combine(ys, k, s, h, target)
-            call_rhs(kernel, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
+            call_rhs(entry, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
             if s == _STAGES:
                 evaluations += _STAGES
                 error = _error_norm(ys, k, h, rtol, atol, err, phys, phi, off, nb_)

@@ -28,6 +28,7 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -35,8 +36,8 @@ import numba as nb
 import numpy as np
 import scipy.linalg
 
-from ._codes import I_FREE, I_PROFILE, R_P0, R_P1, WORK_ROWS
-from .kernels import SYSTEM_TYPES, call_rhs, hub_motion, jit
+from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
+from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
 
@@ -234,13 +235,19 @@ def oscillator_coefficients(s: float, rho: float = 1.0) -> np.ndarray:
     """The six φ-function coefficients ``c_m(s)`` of an oscillator block (tests, docs), with
     the free oscillation scaled by ``rho`` (1: exact; s ≥ ½ when ``rho`` < 1)."""
     c = np.zeros(6)
-    _call_coefficients(float(s), float(rho), c)
+    _python_coefficients()(float(s), float(rho), c)
     return c
 
 
-@jit(nb.void(_F, _F, _VEC), refcounts=False)
 def _call_coefficients(s, rho, c):
     _coefficients(s, math.cos(s), math.sin(s), rho, c)
+
+
+@functools.cache
+def _python_coefficients():
+    """:func:`_call_coefficients` compiled on first use: no maneuver path calls it, so a run
+    does not pay its compile (~0.035 s)."""
+    return jit(nb.void(_F, _F, _VEC), refcounts=False)(_call_coefficients)
 
 
 @_lean(nb.void(_F, _F, _VEC, _MAT, _MAT, _VEC, _VEC, _MAT))
@@ -265,6 +272,8 @@ def _step_coefficients(h, theta, omega, phi, prop, c, damping, trig):
         prop[1, k] = tau * c[1]
         prop[2, k] = omega[k] * omega[k] * tau * c[1]
 
+_call_step_coefficients = by_symbol(_step_coefficients, "amm.exponential._step_coefficients")
+
 
 @_lean(nb.void(_F, _F, _VEC, _VEC, _MAT))
 def _angles(h, theta, omega, damping, trig):
@@ -274,6 +283,8 @@ def _angles(h, theta, omega, damping, trig):
         trig[0, k] = math.cos(s)
         trig[1, k] = math.sin(s)
         trig[2, k] = math.exp(-damping[k] * s)
+
+_call_angles = by_symbol(_angles, "amm.exponential._angles")
 
 
 @_lean(nb.void(_MAT, nb.float64[:, :, ::1]))
@@ -292,6 +303,8 @@ def _multiples(quarter, trig):
         trig[2, 0, k] = ch * cq - sh * sq
         trig[2, 1, k] = sh * cq + ch * sq
         trig[2, 2, k] = rq * rq * rq
+
+_call_multiples = by_symbol(_multiples, "amm.exponential._multiples")
 
 
 @_lean(nb.types.UniTuple(_F, 2)(_MAT, _MAT, _I, _VEC))
@@ -314,6 +327,8 @@ def _spin_product(spin, modal, row, w):
         c += modal[row, m + i] * w[i]
     return s, c
 
+_call_spin_product = by_symbol(_spin_product, "amm.exponential._spin_product")
+
 
 @_lean(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC))
 def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
@@ -330,7 +345,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
         rate = 0.0
         for k in range(m):
             rate += hub_row[k] * modal[row, m + k]
-    s, c = _spin_product(spin, modal, row, w)
+    s, c = _call_spin_product(spin, modal, row, w)
     w2 = rate * rate
     if free:
         f0 = third - 2.0 * rate * c
@@ -347,6 +362,8 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
         for k in range(m):
             loads[out_row, k] = w2 * w[k] - hub_load[k] * third
 
+_call_lean_load = by_symbol(_lean_load, "amm.exponential._lean_load")
+
 
 @_lean(nb.void(_MAT, _I, _MAT, _IVEC, _IVEC, _MAT, _I))
 def _to_physical(modal, row, psi, positions, velocities, out, out_row):
@@ -361,17 +378,21 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
         out[out_row, positions[i]] = x
         out[out_row, velocities[i]] = v
 
+_call_to_physical = by_symbol(_to_physical, "amm.exponential._to_physical")
+
 
 @_lean(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
                _MAT, _MAT, _MAT, _VEC, _I))
 def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
                   positions, velocities, work, physical, derivative, accel, kernel):
-    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the kernel,
-    N = ΨᵀM0ẍ + μξ, ``kernel`` = :func:`amm.kernels.rhs_address`. Compiled on its own:
+    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the variant's entry
+    (:func:`amm.kernels.variant_entry`; ``kernel``, :func:`amm.kernels.rhs_address`, is kept
+    for the callers), N = ΨᵀM0ẍ + μξ. Compiled on its own:
     inlined, it doubled the integrator's compile time."""
     m = mu.size
-    _to_physical(modal, row, psi, positions, velocities, physical, 0)
-    call_rhs(kernel, t, physical, 0, derivative, 0, ints, reals, ops, vecs, work)
+    _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
+    call_rhs(variant_entry(ints[I_VARIANT]), t, physical, 0, derivative, 0, ints, reals, ops,
+             vecs, work)
     for i in range(m):
         accel[i] = derivative[0, velocities[i]]
     for i in range(m):
@@ -379,6 +400,8 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
         for j in range(m):
             acc += to_modal[i, j] * accel[j]
         loads[out_row, i] = acc
+
+_call_general_load = by_symbol(_general_load, "amm.exponential._general_load")
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -402,12 +425,12 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
     a52 = a53 = ½φ2,½ − φ3 + ¼φ2 − ½φ3,½, a54 = ¼φ2,½ − a52, a51 = ½φ1,½ − 2a52 − a54;
     b1 = φ1 − 3φ2 + 4φ3, b4 = −φ2 + 4φ3, b5 = 4φ2 − 8φ3.
     """
-    _angles(h, 0.25, omega, damping, quarter)
-    _multiples(quarter, trig)
-    _step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
-    _step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
-    _step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
-    table[:] = 0.0
+    _call_angles(h, 0.25, omega, damping, quarter)
+    _call_multiples(quarter, trig)
+    _call_step_coefficients(h, 0.5, omega, half, prop[0], scratch, damping, trig[0])
+    _call_step_coefficients(h, 1.0, omega, full, prop[1], scratch, damping, trig[1])
+    _call_step_coefficients(h, _CHECK, omega, check, prop[2], scratch, damping, trig[2])
+    # the entries of ``table`` not set here stay the zeros it was allocated with
     for r in range(2):
         for k in range(omega.size):
             # rows of ``half`` hold θ^j φ_j(θhL) at θ = ½, so φ_j(½hL) = 2^j × row j
@@ -438,6 +461,8 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
             # = h (6φ4 − 3φ3 + ½φ2) C, and C = defect at ¾ / (¾ · ¼ · (−¼))
             defect[r, k] = (6.0 * p4 - 3.0 * p3 + 0.5 * p2) / (-3.0 / 64.0)
 
+_call_tableau = by_symbol(_tableau, "amm.exponential._tableau")
+
 
 @jit(_INTEGRATE_SIG)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
@@ -447,10 +472,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
 
     ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
-    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike; ``kernel``
-    is :func:`amm.kernels.rhs_address` (the full model's load calls the compiled ``rhs``
-    there). Every work array is a 2-D ``np.zeros`` or a row or reshape of one, so numba
-    compiles one allocation for both integrators (docs/guide/performance.md).
+    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike, and so is
+    ``kernel`` (:func:`amm.kernels.rhs_address`): the full model's load calls the variant's
+    compiled entry (:func:`amm.kernels.variant_entry`). Every work array is a 2-D
+    ``np.zeros`` or a row or reshape of one, so numba compiles one allocation for both
+    integrators (docs/guide/performance.md).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
      lean_flag, memory) = split
@@ -536,7 +562,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 h = t_end - t
             if h != h_coefficients:
                 # a step of the same size (fixed steps, the cap) reuses them
-                _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
+                _call_tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
                          quarter, trig)
                 h_coefficients = h
         row = 0
@@ -550,17 +576,19 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 b = modal[0, m + k]
                 x = prop[p, 0, k] * a + prop[p, 1, k] * b
                 v = prop[p, 0, k] * b - prop[p, 2, k] * a
-                for j in range(min(s + 1, 5)):
+                # N1 … N(s+1), at most the step's five (an int min() would compile an
+                # overload of its own; a lookup table hid the bound from LLVM: 5 % slower)
+                for j in range(s + 1 if s < 5 else 5):
                     g = h * loads[j, k]
                     x += table[s, j, 0, k] * g
                     v += table[s, j, 1, k] * g
                 modal[row, k] = x
                 modal[row, m + k] = v
         if lean:
-            _lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
+            _call_lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
                        hub_load, accel)
         else:
-            _general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
+            _call_general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
                           to_modal, positions, velocities, work, physical, derivative, accel,
                           kernel)
         evaluations += 1
@@ -622,8 +650,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         while out_i < t_out.size and t_out[out_i] <= t_new:
             # the same quadrature over [t, t + θh]: third order, the step's result at θ = 1
             theta = (t_out[out_i] - t) / h
-            _angles(h, theta, omega, undamped, dense_trig)
-            _step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped,
+            _call_angles(h, theta, omega, undamped, dense_trig)
+            _call_step_coefficients(h, theta, omega, dense_phi, dense_prop, scratch, undamped,
                                dense_trig)
             for k in range(m):
                 a = modal[0, k]
@@ -653,7 +681,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     v = rho * v + (1.0 - rho) * (d1 + 2.0 * theta * h * d2) / mu[k]
                 modal[1, k] = x
                 modal[1, m + k] = v
-            _to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
+            _call_to_physical(modal, 1, psi, positions, velocities, y_out, out_i)
             out_i += 1
         # PI control (Gustafsson): the estimate is noisy from step to step; the previous
         # step's error damps the reaction (measured: a quarter of the steps rejected without)
