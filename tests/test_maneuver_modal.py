@@ -120,10 +120,13 @@ def test_bad_coordinates_are_refused():
         simulate(SAT, SLEW, "foam", 1.0, coordinates="physical")
 
 
-def test_integrators_call_the_one_compiled_rhs_through_its_address():
-    # kernels.call_rhs(rhs_address(), ...) is kernels.rhs itself: the address is the one
-    # numba's first-class functions find for rhs's numba entry point, and a compiled call
-    # through it writes the derivative a Python call of rhs writes, to the bit
+@pytest.mark.parametrize("variant", [kernels.VARIANT_FULL, kernels.VARIANT_SIMPLIFIED,
+                                     kernels.VARIANT_QUASI_STATIC])
+def test_rhs_and_the_variant_entry_the_integrators_call_write_the_same_derivative(variant):
+    # kernels.call_rhs(rhs_address(), ...) is kernels.rhs itself (the address numba's
+    # first-class functions find for its entry point); the integrators call the variant's own
+    # compiled entry (kernels.variant_entry), which rhs dispatches to: both write the
+    # derivative a Python call of rhs writes, to the bit
     import numba as nb
     from numba.experimental.function_type import _get_jit_address
 
@@ -133,11 +136,20 @@ def test_integrators_call_the_one_compiled_rhs_through_its_address():
     def through_address(address, t, ys, out, ints, reals, ops, vecs, work):
         kernels.call_rhs(address, t, ys, 0, out, 0, ints, reals, ops, vecs, work)
 
-    system = compiled_system(modal_matrices(SAT, 4), kernels.VARIANT_FULL, True, 1.0,
-                             SLEW.kernel_code)
-    y = np.random.default_rng(3).normal(scale=0.1, size=2 + 4 * 4)
+    @nb.njit
+    def through_entry(t, ys, out, ints, reals, ops, vecs, work):
+        entry = kernels.variant_entry(ints[0])
+        kernels.call_rhs(entry, t, ys, 0, out, 0, ints, reals, ops, vecs, work)
+
+    system = compiled_system(modal_matrices(SAT, 4), variant, True, 1.0, SLEW.kernel_code)
+    n_state = 2 + (4 if variant == kernels.VARIANT_FULL else 2) * 4
+    y = np.random.default_rng(3).normal(scale=0.1, size=n_state)
     work = np.zeros((kernels.WORK_ROWS, int(system[0][I_WIDTH])))
-    out = np.zeros((1, y.size))
-    through_address(kernels.rhs_address(), 4.0, y[None, :].copy(), out, *system, work)
-    assert np.array_equal(out[0], _derivative(system, y, 4.0))
-    assert np.any(out[0] != 0.0)
+    expected = _derivative(system, y, 4.0)
+    for call in (lambda out: through_address(kernels.rhs_address(), 4.0, y[None, :].copy(),
+                                             out, *system, work),
+                 lambda out: through_entry(4.0, y[None, :].copy(), out, *system, work)):
+        out = np.zeros((1, y.size))
+        call(out)
+        assert np.array_equal(out[0], expected)
+    assert np.any(expected != 0.0)

@@ -15,6 +15,7 @@ import numpy as np
 
 import amm
 from amm import kernels
+from amm._codes import I_VARIANT
 from amm.basis import cantilever_modes
 from amm.maneuvers import TorqueSlew
 from amm.matrices import modal_matrices
@@ -101,10 +102,13 @@ def baseline_rows(repeat: int = 3, compiled_repeat: int = 7) -> list[WorkPrecisi
 
 @nb.njit  # not cached, compiled when the bench runs: nothing of it at import
 def _rhs_loop(ys, out, ints, reals, ops, vecs, work, count):
+    # as the integrators call it: the variant's own compiled entry through its address (a
+    # call of kernels.rhs would add its dispatch, which no integrator runs)
+    entry = kernels.variant_entry(ints[I_VARIANT])
     acc = 0.0
     for i in range(count):
         ys[0, 3] = 1e-3 * (i % 7)
-        kernels.rhs(0.3, ys, 0, out, 0, ints, reals, ops, vecs, work)
+        kernels.call_rhs(entry, 0.3, ys, 0, out, 0, ints, reals, ops, vecs, work)
         acc += out[0, 3]
     return acc
 
