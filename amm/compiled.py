@@ -21,11 +21,13 @@ components inside (contiguous, vectorized), summing in the same order as before.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+import os
 
 import numba as nb
 import numpy as np
-from scipy.integrate._ivp import dop853_coefficients as _tableau
+import scipy
 
 from ._codes import I_BASIS, I_N, I_VARIANT, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
 from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit, rhs, variant_entry
@@ -33,6 +35,24 @@ from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, inline, jit,
 __all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
 
+def _dop853_tableau():
+    """scipy's DOP853 coefficients (``scipy/integrate/_ivp/dop853_coefficients.py``, which
+    imports numpy only), loaded from their file: importing them as a module imports the whole
+    ``scipy.integrate`` package first, ~0.14 s of every maneuver command's start-up for a few
+    constant arrays. Falls back to the import if the file moves."""
+    path = os.path.join(os.path.dirname(scipy.__file__), "integrate", "_ivp",
+                        "dop853_coefficients.py")
+    if os.path.isfile(path):
+        spec = importlib.util.spec_from_file_location("_amm_dop853_coefficients", path)
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        return module
+    from scipy.integrate._ivp import dop853_coefficients
+
+    return dop853_coefficients
+
+
+_tableau = _dop853_tableau()
 _A = np.ascontiguousarray(_tableau.A, dtype=np.float64)
 _C = np.ascontiguousarray(_tableau.C, dtype=np.float64)
 _E3 = np.ascontiguousarray(_tableau.E3, dtype=np.float64)

@@ -51,3 +51,18 @@ def test_probe_sees_heavy_imports_when_they_happen(tmp_path):
     loaded = _top_level_modules(["frequencies", "--method", "fe", "--model", "foam",
                                  "--elements", "20", "--count", "2"], tmp_path)
     assert "skfem" in loaded
+
+
+def test_a_maneuver_does_not_import_scipy_integrate(tmp_path):
+    # only --integrator scipy needs solve_ivp; the DOP853 tableau is read from its file
+    # (importing it as a module pulled in scipy.integrate, ~0.14 s of every start)
+    probe = ("import json, sys\nfrom compare.cli import main\n"
+             "main(['simulate', 'torque', '--model', 'foam', '--modes', '3', '--t-end', '1', "
+             "'--json'])\n"
+             "print(json.dumps(sorted(m for m in sys.modules if m.startswith('scipy.'))), "
+             "file=sys.stderr)")
+    done = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=300, check=True)
+    loaded = json.loads(done.stderr.strip().splitlines()[-1])
+    assert "scipy.linalg" in loaded  # the probe sees scipy's submodules
+    assert not [m for m in loaded if m.startswith("scipy.integrate")]
