@@ -411,7 +411,9 @@ def _rate_line(rate: dict, size: str) -> str:
     slope = "n/a" if rate["slope"] is None else f"{rate['slope']:.2f}"
     fitted = (f"{size} = {rate['fitted'][0]}..{rate['fitted'][-1]}" if rate["fitted"]
               else "no asymptotic points")
-    floor = ("floor reached" if rate["floor_reached"] else "no floor yet")
+    # a floor is where the error stops falling: round-off, or the reference's own error
+    floor = ("floor reached: round-off or the reference's error" if rate["floor_reached"]
+             else "no floor yet")
     return (f"  Omega = {rate['omega_rad_s']:g}: log-log slope {slope} ({fitted}); smallest "
             f"error {rate['smallest']:.1e} at {size} = {rate['smallest_at']} ({floor})")
 
