@@ -316,8 +316,11 @@ def _error_bounds(system: LinearizedSystem, exponents: np.ndarray, vectors: np.n
         # ... and its own error, quadratic in the eigenvector's (Temple-Kato): ‖r‖²_M⁻¹ / gap
         residual = (stiffness @ vectors + (gyro @ vectors) * exponents
                     + (mass @ vectors) * exponents**2)
-        factor = np.linalg.cholesky(mass)
-        squared = np.sum(np.abs(np.linalg.solve(factor, residual)) ** 2, axis=0)
+        try:
+            factor = np.linalg.cholesky(mass)
+            squared = np.sum(np.abs(np.linalg.solve(factor, residual)) ** 2, axis=0)
+        except np.linalg.LinAlgError:  # a mass not positive definite in floating point
+            squared = np.full(size.shape, np.inf)  # then the solver's bound answers
         omega2 = -(exponents**2)
         order = np.argsort(omega2.real, kind="stable")
         ranked = omega2[order]
