@@ -332,7 +332,8 @@ def _error_bounds(system: LinearizedSystem, exponents: np.ndarray, vectors: np.n
             gaps[:] = np.abs(ranked)
         gap = np.empty_like(gaps)
         gap[order] = gaps
-        quadratic = squared / (xmx * gap)
+        # a double ω² (gap 0) leaves the quadratic term undefined: the solver's bound answers
+        quadratic = np.where(gap > 0.0, squared / (xmx * gap), np.inf)
         absolute = rounding + quadratic
         # what the dense solver guarantees bounds the unrefined (flutter) exponents, and caps
         # a refined one whose quadratic term is large (a near-double ω², whose gap is ~0)
