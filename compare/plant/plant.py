@@ -16,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from compare.selection.records import ROUNDOFF_FLOOR
+from compare.selection.richardson import coarse_then_fine, richardson_mesh
 
 __all__ = ["Plant", "OUTPUTS", "DEFAULT_OUTPUTS", "linearize_amm", "linearize_fe",
            "relative_errors", "richer_assumed_modes", "FE_ROUNDOFF_FACTOR",
@@ -410,16 +411,14 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     space = modal_state_space(system, int(modes), check_damping(damping, int(modes)))
     # Richardson (eigenvalues ~h⁴) against ⌊NE/2⌋ elements, r = NE/⌊NE/2⌋; a mesh whose half
     # cannot hold the kept modes against 2 NE (docs/guide/accuracy.md)
-    half = ops.elements // 2
-    other = half if half >= 1 and 2 * half >= modes else 2 * ops.elements
+    other, divisor = richardson_mesh(ops.elements, int(modes))
     lam = modal_state_space(fe_system(fem_beam.assemble(beam, other), float(hub_inertia_kg_m2),
                                       omega, model, names), int(modes),
                             np.zeros(int(modes))).eigenvalues_rad2_s2
-    divisor = (ops.elements / other) ** 4 - 1.0 if other < ops.elements else 15.0 / 16.0
     # plus the round-off, which Richardson does not see and which grows like ε·NE²
     roundoff = FE_ROUNDOFF_FACTOR * np.finfo(float).eps * ops.elements**2
-    errors = tuple(e + roundoff for e in relative_errors(space.eigenvalues_rad2_s2, lam,
-                                                         divisor))
+    pair = coarse_then_fine(space.eigenvalues_rad2_s2, lam, ops.elements, other)
+    errors = tuple(e + roundoff for e in relative_errors(*pair, divisor))
     return _plant(space, outputs=names, omega0=omega, route="fe", model=model,
                   plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
                   errors=errors,

@@ -19,6 +19,7 @@ from compare.selection.records import (
     ModelRecord,
     SelectionError,
 )
+from compare.selection.richardson import coarse_then_fine, richardson_mesh
 from compare.selection.spectral import MAX_MODES, SAFETY
 
 __all__ = ["select_critical_speed", "MAX_ELEMENTS"]
@@ -50,14 +51,12 @@ def _gap(a: float | None, b: float | None) -> float:
 
 
 def _fe_estimate(scene, plane, model, ne: int, full) -> tuple[float, float]:
-    """The critical speed on NE elements and its Richardson estimate (error ∝ h⁴): against
-    ⌊NE/2⌋ elements, divided by r⁴ − 1 with r = NE/⌊NE/2⌋; a single element, which cannot be
-    halved, against two (16/15 of the difference)."""
+    """The critical speed on NE elements and its Richardson estimate (error ∝ h⁴), against
+    the mesh :func:`compare.selection.richardson.richardson_mesh` names."""
     value = _fe(scene, plane, model, ne, full)
-    if ne >= 2:
-        ratio = ne / (ne // 2)
-        return value, _gap(_fe(scene, plane, model, ne // 2, full), value) / (ratio**4 - 1.0)
-    return value, _gap(value, _fe(scene, plane, model, 2 * ne, full)) * 16.0 / 15.0
+    other, divisor = richardson_mesh(ne)
+    check = _fe(scene, plane, model, other, full)
+    return value, _gap(*coarse_then_fine(value, check, ne, other)) / divisor
 
 
 def select_critical_speed(scene: Scene, plane: str, model: str, rtol: float, *,

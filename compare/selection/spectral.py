@@ -20,6 +20,7 @@ import numpy as np
 
 from compare.scenes.beam_scene import Scene, SceneError, amm_satellite, fe_beam
 from compare.selection.records import ROUNDOFF_FLOOR, Answer, LeftOut, ModelRecord
+from compare.selection.richardson import coarse_then_fine, richardson_mesh
 
 __all__ = ["select_spectrum", "amm_spectrum", "fe_spectrum", "relative_gap", "MAX_MODES",
            "SAFETY", "fe_supports_full"]
@@ -155,23 +156,13 @@ def _fe_select(scene, plane, model, speeds, count, rtol, full):
 
 
 def _fe_estimate(scene, plane, model, speeds, count, elements, full):
-    """Richardson estimate (eigenvalue error ∝ h⁴) of the mesh of ``elements`` elements.
-
-    Against the mesh of ⌊NE/2⌋ elements, r = NE/⌊NE/2⌋ ≥ 2: error ≈ (coarse − fine)/(r⁴ − 1).
-    A mesh too coarse to halve — NE = 1, or ⌊NE/2⌋ elements holding fewer than ``count``
-    bending modes (2 per element) — is checked against 2·NE instead: its own error is then
-    ≈ (coarse − fine)·16/15. Comparing a mesh with itself would report round-off as the error.
-    """
+    """Richardson estimate (eigenvalue error ∝ h⁴) of the mesh of ``elements`` elements,
+    against the mesh :func:`compare.selection.richardson.richardson_mesh` names."""
     results, lam = fe_spectrum(scene, plane, model, speeds, count, elements, full)
-    half = elements // 2
-    if half >= 1 and 2 * half >= count:
-        _, coarse = fe_spectrum(scene, plane, model, speeds, count, half, full)
-        ratio = elements / half
-        estimate = relative_gap(coarse, lam, _scale(scene)) / (ratio**4 - 1.0)
-    else:
-        _, fine = fe_spectrum(scene, plane, model, speeds, count, 2 * elements, full)
-        estimate = relative_gap(lam, fine, _scale(scene)) * 16.0 / 15.0
-    return results, max(estimate, ROUNDOFF_FLOOR)
+    other, divisor = richardson_mesh(elements, count)
+    _, check = fe_spectrum(scene, plane, model, speeds, count, other, full)
+    gap = relative_gap(*coarse_then_fine(lam, check, elements, other), _scale(scene))
+    return results, max(gap / divisor, ROUNDOFF_FLOOR)
 
 
 def _value(results, speeds, plane, hub, model, count) -> dict:
@@ -350,7 +341,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     estimator = (f"n against 2n = {2 * size} (nested Rayleigh-Ritz bases, same assembly)"
                  if route_used == "amm" else
                  "Richardson in NE against "
-                 + ("NE/2" if size >= 2 and 2 * (size // 2) >= count else "2 NE")
+                 + ("NE/2" if richardson_mesh(size, count)[0] < size else "2 NE")
                  + " (h^4), relative error of sqrt|omega^2|")
     record = ModelRecord(
         route=route_used, size=size,
