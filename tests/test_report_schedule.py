@@ -136,3 +136,37 @@ def test_bad_task_lists_are_refused():
         run_tasks([Task("a", noop, 1.0), Task("a", noop, 1.0)])
     with pytest.raises(ValueError, match="unknown"):
         run_tasks([Task("a", noop, 1.0, after=("b",))])
+
+
+@pytest.mark.skipif(not TWO, reason="the second process runs on two processors only")
+def test_a_sigterm_arriving_during_the_fork_ends_the_report_and_its_second_process(
+        monkeypatch):
+    # a SIGTERM during the fork ran the CLI's handler inside an at-fork callback, where
+    # Python ignores the exception: the report ran on to exit 0. It is now held across the
+    # fork and delivered inside the runner's cleanup scope, which ends the second process.
+    import signal
+
+    class Terminated(BaseException):
+        pass
+
+    def raise_terminated(number, frame):
+        raise Terminated
+
+    started = []
+    original = multiprocessing.process.BaseProcess.start
+
+    def start_then_signal(self):
+        original(self)
+        started.append(self)
+        os.kill(os.getpid(), signal.SIGTERM)  # lands while the fork's signals are held
+
+    monkeypatch.setattr(multiprocessing.process.BaseProcess, "start", start_then_signal)
+    previous = signal.signal(signal.SIGTERM, raise_terminated)
+    try:
+        with pytest.raises(Terminated):
+            run_tasks(_tasks(), lambda label: None)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+    assert started and not started[0].is_alive()
+    assert not signal.pthread_sigmask(signal.SIG_BLOCK, set()) & {signal.SIGTERM,
+                                                                   signal.SIGINT}
