@@ -7,6 +7,7 @@ caller journals them at once whatever the order.
 from __future__ import annotations
 
 import multiprocessing
+import signal
 from collections.abc import Iterator
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
@@ -51,7 +52,15 @@ def run_serial(cases: list[Case]) -> Iterator[list[dict]]:
         yield [record]
 
 
+_FORK_BLOCKED = {signal.SIGTERM, signal.SIGINT} if hasattr(signal, "pthread_sigmask") else set()
+"""Signals held while the pool forks its workers: one arriving during a fork ran the CLI's
+handler inside an at-fork callback, where Python ignores the exception (the report's runner,
+compare.report.schedule, met it as a SIGTERM that did not stop the command)."""
+
+
 def _one_blas_thread() -> None:
+    if _FORK_BLOCKED:  # a forked worker inherits the mask its parent held during the fork
+        signal.pthread_sigmask(signal.SIG_UNBLOCK, _FORK_BLOCKED)
     # the pool already uses every core: BLAS threads inside each worker would only contend
     try:
         from threadpoolctl import threadpool_limits
@@ -69,11 +78,18 @@ def run_processes(cases: list[Case], workers: int) -> Iterator[list[dict]]:
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
     context = multiprocessing.get_context(method)
     with ProcessPoolExecutor(workers, mp_context=context, initializer=_one_blas_thread) as pool:
-        futures = {pool.submit(run_cases, task): task for task in chunks(cases, workers)}
+        if _FORK_BLOCKED:
+            signal.pthread_sigmask(signal.SIG_BLOCK, _FORK_BLOCKED)
         try:
+            # the workers are forked on the first submissions
+            futures = {pool.submit(run_cases, task): task for task in chunks(cases, workers)}
+            if _FORK_BLOCKED:  # what arrived meanwhile is delivered here
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, _FORK_BLOCKED)
             for future in as_completed(futures):
                 yield _records(future, futures[future])
         except BaseException:
+            if _FORK_BLOCKED:
+                signal.pthread_sigmask(signal.SIG_UNBLOCK, _FORK_BLOCKED)
             pool.shutdown(wait=False, cancel_futures=True)
             raise
 
