@@ -5,6 +5,7 @@ Ctrl-C (130), and never a traceback."""
 from __future__ import annotations
 
 import dataclasses
+from pathlib import Path
 
 import pytest
 
@@ -158,3 +159,25 @@ def test_energy_drift_is_measured_against_the_elastic_energy():
                                                     rel=1e-3)
     # the old figure, relative to the hub's ½JΩ², hides it below 1e-8
     assert bad["energy_drift_rel_total"] < 1e-8
+
+
+BLADE = str(Path(__file__).resolve().parents[1] / "scenes" / "flapwise_blade.toml")
+
+
+@pytest.mark.parametrize("argv", [
+    ["frequencies", "--model", "foam", "--full", "--scene", BLADE],
+    ["critical-speed", "--full", "--scene", BLADE],
+    ["campbell", "--model", "foam", "--omega-max", "10", "--points", "3", "--full", "--scene",
+     BLADE],
+    ["simulate", "slew", "--model", "foam", "--full", "--scene", BLADE],
+    ["sweep", BLADE, "--kind", "frequencies", "--param", "omega=1,2", "--full", "--out", "s"],
+])
+def test_full_on_a_scene_without_axial_stiffness_is_refused_up_front(argv, capsys, tmp_path,
+                                                                     monkeypatch):
+    # it was "cannot meet the tolerance" (exit 1) for the spectral commands and a plain
+    # error for simulate: the request, not the numerics, lacks the axial stiffness
+    monkeypatch.chdir(tmp_path)
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert "--full needs the beam's axial stiffness" in err and err.count("\n") == 1
+    assert not (tmp_path / "s").exists()

@@ -70,10 +70,16 @@ def check_size(flag: str, value: int | None, low: int, high: int, why: str = "")
 
 
 def scene_of(args: argparse.Namespace):
-    """The scene named by ``--scene``, or the paper's satellite."""
+    """The scene named by ``--scene``, or the paper's satellite; ``--full`` on a scene that
+    gives no axial stiffness is refused here, for every command alike."""
     from compare.scenes.beam_scene import PAPER_SCENE, load_scene
 
-    return load_scene(args.scene) if args.scene else PAPER_SCENE
+    scene = load_scene(args.scene) if args.scene else PAPER_SCENE
+    if getattr(args, "full", False) and not scene.axial_known:
+        raise UsageError(f"flexsat: error: --full needs the beam's axial stiffness, which "
+                         f"{args.scene} does not give ([beam] axial_stiffness_n, or an "
+                         "axial_stiffness_n column in its sections)")
+    return scene
 
 
 def default(value, fallback):
