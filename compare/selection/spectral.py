@@ -385,7 +385,6 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
         # only the lowest `count` full modes (twice as many cost ~10x here): the words then
         # give the rank-wise change without naming the axial modes among them
         results, full = fe_spectrum(scene, plane, model, speeds, count, chosen[1], True)
-        every = [r.eigenvalues_rad2_s2 for r in results]
     else:
         n = min(max(chosen[1] if chosen[0] == "amm" else 8, 8, count), MAX_MODES)
         try:
@@ -393,8 +392,8 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
             results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count, n, True)
         except ValueError:
             return None, ""
-        every = [r.eigenvalues_rad2_s2 for r in results]
     effect = relative_gap(simplified, full, _scale(scene))
+    every = [r.eigenvalues_rad2_s2 for r in results]
     return effect, _axial_detail(simplified, every, speeds, count, effect)
 
 
