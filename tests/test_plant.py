@@ -29,6 +29,10 @@ def _reference_eigenvalues(omega: float, model: str, modes: int, full: bool) -> 
     from compare.plant.plant import DEFAULT_OUTPUTS
     from compare.plant.second_order import modal_state_space
 
+    if full and omega != 0.0 and model != "natural":
+        # gyroscopic: the plant reports the ω² of its poles, the free hub's frequencies
+        return np.asarray(amm.frequencies(SAT, omega, model, modes, hub="free", full=True)
+                          .eigenvalues_rad2_s2)
     system = amm_system(amm.modal_matrices(SAT, modes, axial=full), omega, model, full,
                         DEFAULT_OUTPUTS)
     return modal_state_space(system, None, np.zeros((2 if full else 1) * modes)

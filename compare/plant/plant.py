@@ -71,7 +71,10 @@ class Plant:
     damping : tuple of float
         Modal damping ratio ζ of each elastic mode.
     elastic_eigenvalues_rad2_s2 : tuple of float
-        ``ω_k²`` of the undamped elastic modes (negative: divergence), ascending.
+        ``ω_k²`` of the undamped elastic modes (negative: divergence), ascending: the
+        eigenvalues of ``(K, M)``, or, for the spinning full model (gyroscopic), those of the
+        undamped poles ``s = ±iω`` (the state is in the ``(K, M)`` modal coordinates all the
+        same).
     poles : ndarray
         Eigenvalues of ``A`` (1/s), complex.
     stable : bool
@@ -287,12 +290,15 @@ def _worst(errors: tuple[float, ...]) -> str:
 
 
 def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, elements,
-           errors, accuracy) -> Plant:
+           errors, accuracy, eigenvalues=None) -> Plant:
     order = space.A.shape[0] // 2
     elastic = order - 1
     state = ("rigid",) + tuple(f"mode_{k}" for k in range(1, elastic + 1))
     poles = np.linalg.eigvals(space.A)
-    stable, growth, verdict = _verdict(poles, space.eigenvalues_rad2_s2, model)
+    # the undamped modes' ω²: those of (K, M) unless the plant is gyroscopic, whose poles the
+    # caller solved for (the state stays in the (K, M) modal coordinates either way)
+    eigenvalues = space.eigenvalues_rad2_s2 if eigenvalues is None else eigenvalues
+    stable, growth, verdict = _verdict(poles, eigenvalues, model)
     return Plant(
         A=_frozen(space.A), B=_frozen(space.B), C=_frozen(space.C), D=_frozen(space.D),
         input_names=("hub_torque",), input_units=("N*m",),
@@ -302,7 +308,7 @@ def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, 
         omega0_rad_s=float(omega0), route=route, model=model, plane=plane, full=full,
         modes=elastic, assumed_modes=assumed_modes, elements=elements,
         damping=tuple(float(z) for z in space.damping),
-        elastic_eigenvalues_rad2_s2=tuple(float(v) for v in space.eigenvalues_rad2_s2),
+        elastic_eigenvalues_rad2_s2=tuple(float(v) for v in eigenvalues),
         poles=_frozen(poles, dtype=complex), stable=stable, growth_rate_1_s=growth,
         verdict=verdict, eigenvalue_errors=tuple(errors), accuracy=accuracy)
 
@@ -375,19 +381,33 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
     richer = richer_assumed_modes(matrices.modes)
     richest = richer_assumed_modes(richer)
 
-    def eigenvalues(n: int) -> np.ndarray:
-        return modal_state_space(
-            amm_system(amm.modal_matrices(satellite, n, axial=full), omega, model, full,
-                       names), None, np.zeros((2 if full else 1) * n)).eigenvalues_rad2_s2
+    # spinning, the full model is gyroscopic (the hub and the Coriolis coupling of the axial
+    # field): its modes are not those of (K, M) — 2.2e-4 apart on the paper's first mode and
+    # 3.1e-4 on its first axial one at 10 rad/s, n = 4 — so its ω² are those of its poles,
+    # solved as amm.frequencies solves the free hub, and estimated as such
+    gyroscopic = full and omega != 0.0
 
-    errors, shrinking = tail_errors(space.eigenvalues_rad2_s2, eigenvalues(richer),
-                                    eigenvalues(richest), nearest=full)
+    def undamped(matrices_n, space_n) -> np.ndarray:
+        if not gyroscopic:
+            return np.asarray(space_n.eigenvalues_rad2_s2, float)
+        return np.asarray(amm.frequencies_from_matrices(
+            matrices_n, omega, model, hub="free", full=True).eigenvalues_rad2_s2, float)
+
+    def eigenvalues(n: int) -> np.ndarray:
+        richer_matrices = amm.modal_matrices(satellite, n, axial=full)
+        return undamped(richer_matrices, modal_state_space(
+            amm_system(richer_matrices, omega, model, full, names), None,
+            np.zeros((2 if full else 1) * n)))
+
+    values = undamped(matrices, space)
+    errors, shrinking = tail_errors(values, eigenvalues(richer), eigenvalues(richest),
+                                    nearest=full)
     note = "" if shrinking else (
         f"; the gaps to n = {richer} and {richest} do not shrink for every mode (the tail "
         f"is summed with ratio {TAIL_RATIO_CAP}): add modes before trusting these")
     return _plant(space, outputs=names, omega0=omega, route="amm", model=model,
                   plane=satellite.plane, full=full, assumed_modes=matrices.modes,
-                  elements=None, errors=errors,
+                  elements=None, errors=errors, eigenvalues=values,
                   accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
                             f"checked against n = {richer} and {richest}: {_worst(errors)}"
                             f"{note}; the highest modes of the state are the least accurate"))
