@@ -33,3 +33,32 @@ def test_spinning_full_plant_reports_the_frequencies_of_its_poles():
     resolved = true > 1e-10
     assert resolved.all()  # the rod modes are not exact once the Coriolis coupling acts
     assert np.all(estimate >= 0.5 * true) and np.all(estimate <= 2.0 * true)
+
+
+def _crossing_root(beam, model: str, order: int, mode: int, guess: float, elements: int):
+    import scipy.optimize as so
+
+    import fem_beam
+
+    def gap(w):
+        values = fem_beam.frequencies(beam, w, model, 3, elements=elements)
+        return values.eigenvalues_rad2_s2[mode - 1] - (order * w) ** 2
+
+    return so.brentq(gap, 0.8 * guess, 1.25 * guess, xtol=1e-14)
+
+
+def test_campbell_crossings_on_a_coarse_grid_are_within_their_printed_error():
+    # Interpolated in Ω² through three grid speeds, the crossings of a five-point sweep of
+    # the paper's beam (0–20 rad/s) were 2.3–2.7× further off than the "interpolation error
+    # <=" printed, and 15× with a tip mass of twice the beam's (γ 0–50, six points).
+    # Truth: the same mesh's eigenvalues, root-found (brentq) on ω² − k²Ω².
+    import fem_beam
+    from compare.studies.campbell import fe_campbell
+
+    ne = 40
+    data = fe_campbell(fem_beam.PAPER_BEAM, "foam", np.linspace(0.0, 20.0, 5), count=3,
+                       per_rev=(1, 2), elements=ne)
+    assert [(c.order, c.mode) for c in data.crossings] == [(1, 1), (2, 1)]
+    for c in data.crossings:
+        exact = _crossing_root(fem_beam.PAPER_BEAM, "foam", c.order, c.mode, c.omega_rad_s, ne)
+        assert abs(c.omega_rad_s - exact) <= c.error_estimate_rad_s

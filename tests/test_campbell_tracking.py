@@ -70,9 +70,9 @@ def test_per_rev_crossings_are_within_their_error_estimates_and_converge():
                                                    rel=1e-14)
         first = data.crossings[0]
         errors.append(abs(first.omega_rad_s - _root(1, 1, first.omega_rad_s, ne)))
-    # measured 5.9e-4 → 1.1e-4 rad/s: at least the Δ² of the interpolation
-    assert errors[0] / errors[1] > 3.0
-    assert errors[1] < 5e-4  # rad/s at Ω ≈ 2.3 rad/s; measured 1.1e-4
+    # root-found on the model, not interpolated: the grid no longer matters (interpolated,
+    # the error was 5.9e-4 → 1.1e-4 rad/s from 21 to 41 points); the bracket is 1e-10 × 20
+    assert max(errors) < 1e-8  # rad/s at Ω ≈ 2.3 rad/s
 
 
 def test_routes_agree_and_the_dimensionless_form_starts_at_beta_squared():

@@ -14,12 +14,14 @@ identity and colour, where sorting by frequency would swap them. A few modes abo
 requested count are solved and tracked too, so a mode coming down from above is caught.
 
 Per-rev lines ``f = kΩ/2π`` (kP) are intersected with every tracked mode; each crossing is
-the root of ``ω² − (kΩ)²`` as a function of ``Ω²``, interpolated by a parabola through three
-neighbouring grid speeds: ``ω²`` of a spinning beam is nearly linear in ``Ω²`` (exactly for
-one Rayleigh mode and for TLAM's ``ω0² − Ω²``), so the interpolation error is small; its
-distance to the linear-interpolation root is reported as the error estimate (a test checks it
-bounds the error against a root-find). Speeds where a tracked mode has ``ω² < 0`` are unstable
-ranges (divergence), their ends interpolated the same way where ``ω²`` crosses zero.
+the root of ``ω² − (kΩ)²``, bracketed by two grid speeds and then root-found on the sweep's
+own model (Brent's method, a handful of one-speed solves), so the error listed is the
+root-finder's and the crossing is as accurate as the model's frequencies. Interpolating the
+grid instead (a parabola in ``Ω²`` through three grid speeds, its distance to the linear root
+as the estimate) read 0.07–0.44 of the true error on five- and six-point sweeps; it remains
+the fallback where the tracked mode changes sorted branch inside the interval. Speeds where a
+tracked mode has ``ω² < 0`` are unstable ranges (divergence), their ends interpolated
+linearly in ``Ω²`` where ``ω²`` crosses zero.
 """
 
 from __future__ import annotations
@@ -43,6 +45,9 @@ __all__ = ["CampbellData", "PerRevCrossing", "parse_speeds", "track_by_mac", "ma
            "fe_campbell", "amm_campbell", "campbell_rows", "RPM"]
 
 _GUARD = 3
+
+_CROSSINGS = ("crossings root-found on this model between grid speeds (the error listed is "
+              "the root-finder's; the model's own error is that of its frequencies)")
 
 
 @dataclass(frozen=True, eq=False)
@@ -141,14 +146,15 @@ def parse_speeds(text: str, unit: str = "rad/s") -> np.ndarray:
 
 
 def _assemble(route, model, plane, full, omegas, values, vectors, count, orders, scale,
-              accuracy, labels) -> CampbellData:
+              accuracy, labels, solve=None) -> CampbellData:
     tracked, mac = track_by_mac(values, vectors, count)
+    crossings = per_rev_crossings(omegas, tracked, orders, solve=solve, sorted_values=values)
     return CampbellData(route=route, model=model, plane=plane, full=full, omega_rad_s=omegas,
                         eigenvalues_rad2_s2=tracked,
                         sorted_eigenvalues_rad2_s2=values[:, :count], neighbour_mac=mac,
                         labels=labels, scale_s=scale,
                         unstable_ranges_rad_s=unstable_ranges(omegas, tracked),
-                        crossings=per_rev_crossings(omegas, tracked, orders), accuracy=accuracy)
+                        crossings=crossings, accuracy=accuracy)
 
 
 def fe_campbell(beam, model: str, speeds_rad_s: np.ndarray, count: int = 5,
@@ -193,9 +199,14 @@ def fe_campbell(beam, model: str, speeds_rad_s: np.ndarray, count: int = 5,
     scale = math.sqrt(beam.mass_per_length * beam.length**4 / beam.bending_stiffness)
     labels = tuple(f"mode {k}" for k in range(1, count + 1))
     accuracy = (f"FE, NE = {ne}, reduced basis checked to {result.reduction_error:.1e}; "
-                "crossings interpolated in Ω² (error estimates listed)")
+                f"{_CROSSINGS}")
+
+    def solve(w: float) -> np.ndarray:
+        return np.asarray(fem_beam.frequencies(beam, w, model, solved, ne).eigenvalues_rad2_s2)
+
     return _assemble("fe", model, beam.plane, False, speeds, result.eigenvalues_rad2_s2,
-                     result.mode_vectors, count, tuple(per_rev), scale, accuracy, labels)
+                     result.mode_vectors, count, tuple(per_rev), scale, accuracy, labels,
+                     solve)
 
 
 def _fe_full_campbell(beam, model, speeds, count, solved, elements, per_rev) -> CampbellData:
@@ -212,15 +223,18 @@ def _fe_full_campbell(beam, model, speeds, count, solved, elements, per_rev) -> 
                    for k in range(count))
     flutter = ~result.stable & (np.abs(result.exponents_1_s.imag) > 0)
     accuracy = (f"FE full model, NE = {ne}, reduced basis checked to "
-                f"{result.reduction_error:.1e}; crossings interpolated in Ω² (error estimates "
-                "listed)")
+                f"{result.reduction_error:.1e}; {_CROSSINGS}")
     if flutter.any():
         # ω² = Re(−λ²) can stay positive for a growing oscillation: say so rather than hide it
         where = result.omega_rad_s[np.any(flutter, axis=1)]
         accuracy += (f"; FLUTTER (growing oscillation) at {where.min():.6g} to "
                      f"{where.max():.6g} rad/s, not shown as an unstable range")
+    def solve(w: float) -> np.ndarray:
+        return np.asarray(fem_beam.frequencies(beam, w, model, solved, ne, full=True)
+                          .eigenvalues_rad2_s2)
+
     return _assemble("fe", model, beam.plane, True, speeds, result.eigenvalues_rad2_s2,
-                     result.mode_vectors, count, per_rev, scale, accuracy, labels)
+                     result.mode_vectors, count, per_rev, scale, accuracy, labels, solve)
 
 
 def amm_campbell(satellite, model: str, speeds_rad_s: np.ndarray, count: int = 5,
@@ -275,9 +289,14 @@ def amm_campbell(satellite, model: str, speeds_rad_s: np.ndarray, count: int = 5
         else:
             labels.append(f"mode {k + 1}")
     accuracy = (f"AMM, n = {n} assumed modes per field (highest modes least accurate); "
-                "crossings interpolated in Ω² (error estimates listed)")
+                f"{_CROSSINGS}")
+
+    def solve(w: float) -> np.ndarray:
+        return np.asarray(amm.frequencies_from_matrices(matrices, float(w), model, full=full)
+                          .eigenvalues_rad2_s2[:solved])
+
     return _assemble("amm", model, satellite.plane, full, speeds, values_arr, vectors_arr,
-                     count, tuple(per_rev), scale, accuracy, tuple(labels))
+                     count, tuple(per_rev), scale, accuracy, tuple(labels), solve)
 
 
 def _check_count(count: object) -> None:

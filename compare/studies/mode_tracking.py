@@ -98,12 +98,84 @@ def _quadratic_root(u: np.ndarray, g: np.ndarray, low: float, high: float,
     return float(roots[np.argmin(np.abs(roots - guess))])
 
 
-def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int, ...]
-               ) -> tuple[PerRevCrossing, ...]:
+_ROOT_XTOL = 1e-10
+"""Bracket (relative to the highest speed of the sweep) a root-found crossing is solved to."""
+
+_EIGEN_ROUNDOFF = 1e-12
+"""Relative round-off of one ω² of the routes' eigen-solvers (docs/guide/accuracy.md)."""
+
+
+def _root_found(solve, sorted_values: np.ndarray, tracked_column: np.ndarray, order: int,
+                speeds: np.ndarray, i: int) -> tuple[float, float] | None:
+    """The crossing of one tracked mode with kP between speeds i and i + 1, root-found on
+    the model itself, and its error; None when the mode is not one sorted branch there.
+
+    The tracked mode must be the same sorted branch at both ends of the interval (j-th
+    lowest): that branch's ω²(Ω) is continuous, and ω²_j − k²Ω² changes sign on the
+    interval (the grid's own values), so a bracketing root-finder converges to its root.
+    """
+    from scipy.optimize import brentq
+
+    branch = [int(np.argmin(np.abs(sorted_values[k] - tracked_column[k]))) for k in (i, i + 1)]
+    if branch[0] != branch[1]:
+        return None
+    j = branch[0]
+    low, high = float(speeds[i]), float(speeds[i + 1])
+
+    def gap(w: float) -> float:
+        return float(solve(w)[j]) - (order * w) ** 2
+
+    g_low, g_high = gap(low), gap(high)
+    if g_low == 0.0:
+        return low, 0.0
+    if g_high == 0.0:
+        return high, 0.0
+    if g_low * g_high > 0.0:
+        return None
+    xtol = _ROOT_XTOL * max(abs(float(speeds.max())), 1.0)
+    root = float(brentq(gap, low, high, xtol=xtol))
+    # the root moves by the ω² round-off over the slope of the gap
+    slope = abs(g_high - g_low) / (high - low)
+    noise = _EIGEN_ROUNDOFF * (order * root) ** 2 / slope if slope > 0 else 0.0
+    return root, 2.0 * xtol + noise
+
+
+def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int, ...],
+                      solve=None, sorted_values: np.ndarray | None = None
+                      ) -> tuple[PerRevCrossing, ...]:
+    """Where each tracked mode meets each kP line ``ω = kΩ``.
+
+    Parameters
+    ----------
+    omegas : ndarray
+        The sweep's speeds (rad/s), shape (P,).
+    tracked : ndarray
+        ω² per tracked mode, shape (P, count).
+    orders : tuple of int
+        The per-rev orders k.
+    solve : callable, optional
+        ``solve(Ω)`` → the sorted ω² (rad²/s²) of the sweep's own model at one speed, at
+        least as many as ``sorted_values`` has columns. Given, each crossing is root-found on
+        the model (error: the root-finder's bracket and the eigen-solver's round-off);
+        without it, interpolated by a parabola in Ω² through three grid speeds, whose
+        distance to the linear root is the error estimate. That estimate read 0.07–0.44 of
+        the true error on five- and six-point sweeps (paper's beam 0–20 rad/s, a tip mass of
+        twice the beam's at γ 0–50): ω² is not close enough to linear in Ω² over such
+        intervals.
+    sorted_values : ndarray, optional
+        The sweep's sorted ω², shape (P, K), with ``solve``: which sorted branch a tracked
+        mode is at each speed.
+
+    Returns
+    -------
+    tuple of PerRevCrossing
+        Sorted by order, then speed.
+    """
     found = []
     order_index = np.argsort(omegas)
     speeds = omegas[order_index]
     values = tracked[order_index]
+    ranked = None if sorted_values is None else np.asarray(sorted_values)[order_index]
     square = speeds**2
     points = len(speeds)
     for order in orders:
@@ -132,6 +204,10 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
                     if root is not None:
                         w = math.sqrt(root)
                         error = abs(w - w_linear)
+                refined = (None if solve is None or ranked is None else
+                           _root_found(solve, ranked, values[:, mode], order, speeds, i))
+                if refined is not None:
+                    w, error = refined
                 found.append(PerRevCrossing(order, mode + 1, w, order * w / (2 * math.pi),
                                             error))
     return tuple(sorted(found, key=lambda c: (c.order, c.omega_rad_s)))
