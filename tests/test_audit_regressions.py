@@ -62,3 +62,27 @@ def test_campbell_crossings_on_a_coarse_grid_are_within_their_printed_error():
     for c in data.crossings:
         exact = _crossing_root(fem_beam.PAPER_BEAM, "foam", c.order, c.mode, c.omega_rad_s, ne)
         assert abs(c.omega_rad_s - exact) <= c.error_estimate_rad_s
+
+
+def test_an_explicit_basis_beyond_the_ladder_measures_what_the_axial_field_changes():
+    # 40 modes asked of an explicit 40-mode basis (more than the ladder's 32): the axial
+    # field's effect went unmeasured ("an unknown amount") and the answer was met at 1e-5,
+    # while the full model's lowest 40 differ by 0.29 (axial modes among them) and, in plane,
+    # the bending modes themselves move by the Coriolis coupling (7e-5 at 5 rad/s).
+    # Truth: the full FE model, Richardson from NE = 640 and 1280.
+    import fem_beam
+    from compare.scenes.beam_scene import PAPER_SCENE
+    from compare.selection.spectral import relative_gap, select_spectrum
+
+    answer = select_spectrum(PAPER_SCENE, "in", "prescribed", "foam", [5.0], 40, 1e-5,
+                             modes=40, full=False)
+    coarse, fine = (np.array(fem_beam.frequencies(fem_beam.PAPER_BEAM, 5.0, "foam", 40, ne,
+                                                  full=True).eigenvalues_rad2_s2)
+                    for ne in (640, 1280))
+    truth = fine + (fine - coarse) / 15.0
+    scale = PAPER_SCENE.bending_stiffness / (PAPER_SCENE.mass_per_length
+                                             * PAPER_SCENE.length**4)
+    true = relative_gap(answer.value["eigenvalues_rad2_s2"][0], truth, scale)
+    assert true > 1e-5
+    assert not answer.met
+    assert 0.5 * true <= answer.total_error <= 2.0 * true

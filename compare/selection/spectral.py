@@ -400,12 +400,24 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
 
     Measured with assumed modes on the chosen basis size (at least 8 modes so the rod basis
     resolves the low axial modes), full against simplified; for a sweep at its end speeds. More
-    modes than :data:`MAX_MODES` are measured on the chosen mesh instead.
+    modes than :data:`MAX_MODES` are measured on the chosen explicit basis (which holds them)
+    or on the chosen mesh.
     """
     # the Coriolis coupling grows with the spin: a sweep is measured at its end speeds
     ends = [0, len(speeds) - 1] if len(speeds) > 2 else list(range(len(speeds)))
     speeds = tuple(speeds[i] for i in ends)
-    if count > MAX_MODES:
+    if count > MAX_MODES and chosen[0] == "amm":
+        # an explicit basis larger than the ladder's: measured on it, which holds the modes
+        # (left unmeasured, a 40-mode answer in plane was "met" at 1e-5 while the axial field
+        # moved its modes by 0.29)
+        try:
+            _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count,
+                                            chosen[1], False)
+            results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count,
+                                            chosen[1], True)
+        except ValueError:
+            return None, ""
+    elif count > MAX_MODES:
         # more modes than an assumed-mode basis here holds: on the chosen mesh (prescribed
         # hub), which has them all
         if chosen[0] != "fe" or hub != "prescribed" or not fe_supports_full():
