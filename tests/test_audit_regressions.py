@@ -86,3 +86,23 @@ def test_an_explicit_basis_beyond_the_ladder_measures_what_the_axial_field_chang
     assert true > 1e-5
     assert not answer.met
     assert 0.5 * true <= answer.total_error <= 2.0 * true
+
+
+def test_campbell_divergence_edge_of_the_full_model_is_the_critical_speed():
+    # A beam of slenderness 20 (ρA = EI = L = 1): the full model diverges past its first
+    # axial natural frequency, 10π = 31.416 rad/s. Interpolated linearly in Ω² between grid
+    # speeds 20 and 40 the range was printed from 32.9 rad/s. Truth: the critical speed the
+    # mesh route finds where the full stiffness turns singular (fem_beam.critical_speed).
+    import fem_beam
+    from compare.scenes.beam_scene import Scene, fe_beam
+    from compare.studies.campbell import fe_campbell
+
+    scene = Scene(length=1.0, area=1.0, second_moment=1.0 / 400.0, density=1.0,
+                  youngs_modulus=400.0, hub_radius=0.0)
+    beam = fe_beam(scene, "in")
+    data = fe_campbell(beam, "foam", np.linspace(0.0, 60.0, 4), count=3, elements=24,
+                       full=True)
+    (start, end), = data.unstable_ranges_rad_s
+    critical = fem_beam.critical_speed(beam, "foam", 24, full=True)
+    assert abs(start - critical) <= 1e-8 * critical
+    assert end == 60.0

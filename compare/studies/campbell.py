@@ -20,8 +20,8 @@ root-finder's and the crossing is as accurate as the model's frequencies. Interp
 grid instead (a parabola in ``Ω²`` through three grid speeds, its distance to the linear root
 as the estimate) read 0.07–0.44 of the true error on five- and six-point sweeps; it remains
 the fallback where the tracked mode changes sorted branch inside the interval. Speeds where a
-tracked mode has ``ω² < 0`` are unstable ranges (divergence), their ends interpolated
-linearly in ``Ω²`` where ``ω²`` crosses zero.
+tracked mode has ``ω² < 0`` are unstable ranges (divergence); their ends inside the sweep are
+root-found the same way, on the model's lowest ``ω²``.
 """
 
 from __future__ import annotations
@@ -153,7 +153,7 @@ def _assemble(route, model, plane, full, omegas, values, vectors, count, orders,
                         eigenvalues_rad2_s2=tracked,
                         sorted_eigenvalues_rad2_s2=values[:, :count], neighbour_mac=mac,
                         labels=labels, scale_s=scale,
-                        unstable_ranges_rad_s=unstable_ranges(omegas, tracked),
+                        unstable_ranges_rad_s=unstable_ranges(omegas, tracked, solve),
                         crossings=crossings, accuracy=accuracy)
 
 

@@ -140,6 +140,25 @@ def _root_found(solve, sorted_values: np.ndarray, tracked_column: np.ndarray, or
     return root, 2.0 * xtol + noise
 
 
+def _root_of_lowest(solve, a: float, b: float, fallback: float, top: float) -> float:
+    """Where the model's lowest ω² crosses zero between speeds a and b (either order)."""
+    from scipy.optimize import brentq
+
+    low, high = min(a, b), max(a, b)
+
+    def lowest(w: float) -> float:
+        return float(np.min(solve(w)))
+
+    f_low, f_high = lowest(low), lowest(high)
+    if f_low == 0.0:
+        return low
+    if f_high == 0.0:
+        return high
+    if f_low * f_high > 0.0:
+        return fallback
+    return float(brentq(lowest, low, high, xtol=_ROOT_XTOL * max(top, 1.0)))
+
+
 def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int, ...],
                       solve=None, sorted_values: np.ndarray | None = None
                       ) -> tuple[PerRevCrossing, ...]:
@@ -213,7 +232,20 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
     return tuple(sorted(found, key=lambda c: (c.order, c.omega_rad_s)))
 
 
-def unstable_ranges(omegas: np.ndarray, tracked: np.ndarray) -> tuple[tuple[float, float], ...]:
+def unstable_ranges(omegas: np.ndarray, tracked: np.ndarray, solve=None
+                    ) -> tuple[tuple[float, float], ...]:
+    """Speed ranges where a tracked mode has ω² < 0 (divergence), from the grid.
+
+    Parameters
+    ----------
+    omegas, tracked
+        As in :func:`per_rev_crossings`.
+    solve : callable, optional
+        As in :func:`per_rev_crossings`: each end inside the sweep is then root-found on the
+        model's lowest ω² (Brent's method). Interpolated linearly in Ω² instead, the ends are
+        exact for TLAM (ω0² − Ω²) only: the full model's axial divergence of a beam of
+        slenderness 20 (at γ = 31.4) was printed at 32.9 from a 20 rad/s grid.
+    """
     lowest = np.min(tracked, axis=1)
     bad = lowest < 0
     ranges = []
@@ -229,7 +261,11 @@ def unstable_ranges(omegas: np.ndarray, tracked: np.ndarray) -> tuple[tuple[floa
         def edge(a: int, b: int) -> float:
             # ω² is close to linear in Ω² (exactly so for TLAM: ω² = ω0² − Ω²)
             t = lowest[a] / (lowest[a] - lowest[b])
-            return float(math.sqrt(omegas[a] ** 2 + t * (omegas[b] ** 2 - omegas[a] ** 2)))
+            linear = float(math.sqrt(omegas[a] ** 2 + t * (omegas[b] ** 2 - omegas[a] ** 2)))
+            if solve is None:
+                return linear
+            return _root_of_lowest(solve, float(omegas[a]), float(omegas[b]), linear,
+                                   float(np.max(np.abs(omegas))))
 
         start = edge(i - 1, i) if i > 0 else float(omegas[i])
         end = edge(j, j + 1) if j + 1 < len(omegas) else float(omegas[j])
