@@ -99,8 +99,10 @@ def test_parse_speeds():
 
 def test_campbell_cli_both_routes(tmp_path, capsys):
     png = tmp_path / "c.png"
+    # ω0/√2 below is the simplified model's crossing
     assert main(["campbell", "--method", "amm", "--model", "tlam", "--speeds", "0:20:21",
-                 "--per-rev", "1,2", "--plot", str(png), "--dimensionless"]) == 0
+                 "--simplified", "--per-rev", "1,2", "--plot", str(png),
+                 "--dimensionless"]) == 0
     out = capsys.readouterr().out
     assert "unstable: divergence (TLAM) for 1.88326" in out
     assert "1P crossing: mode 1 at 1.33167 rad/s" in out  # ω0/√2 for TLAM
@@ -159,5 +161,6 @@ def test_an_amm_fallback_sweep_says_so_and_advises_the_mesh(capsys):
     assert main(["campbell", "--method", "amm", "--model", "foam", "--omega-max", "20",
                  "--points", "5", "--count", "3"]) == 0
     line = capsys.readouterr().out.splitlines()[1]
-    assert line.startswith("amm model amm n=5 simplified (fallback)") and "NOT MET" in line
+    # at 20 rad/s the axial field moves the lowest modes by 1.2e-3: the full model is drawn
+    assert line.startswith("amm model amm n=5 full (fallback)") and "NOT MET" in line
     assert "--method fe" in line and "--modes" not in line

@@ -25,7 +25,9 @@ def test_amm_frequencies_json(capsys):
                             "--json"])
     assert set(out) == KEYS
     # n is chosen for the default rtol 1e-6 (the paper's fixed n = 5 is ~1e-4 off at 1 rad/s)
-    assert out["modes"] > 5 and out["hub"] == "prescribed" and out["full"] is False
+    # the axial field moves these modes by 2.9e-6 > 1e-6, so the full model is built
+    assert out["modes"] > 5 and out["hub"] == "prescribed" and out["full"] is True
+    assert out["met"] and out["total_estimated_error"] <= 1e-6
     assert out["estimated_error"] <= 1e-6 / 2 and out["model_record"]["route"] == "amm"
     assert out["model_record"]["n"] == out["modes"] and not out["model_record"]["explicit"]
     assert out["elements"] is None and out["omega_rad_s"] == 1.0

@@ -29,7 +29,9 @@ def test_frequencies_json_contract(capsys):
                             "--json"])
     assert set(out) == KEYS
     assert out["count"] == 5 and out["plane"] == "in" and out["method"] == "fe"
-    direct = frequencies(PAPER_BEAM, 1.0, "foam", 5, elements=out["elements"])
+    # at 1 rad/s the axial field moves the paper's beam by 2.9e-6 > 1e-6: it is built
+    assert out["full"] is True and out["model_record"]["dofs"][-1] == "axial stretch"
+    direct = frequencies(PAPER_BEAM, 1.0, "foam", 5, elements=out["elements"], full=True)
     assert out["frequencies_hz"] == list(direct.frequencies_hz)
     assert out["growth_rate_1_s"] == [None] * 5
     assert out["estimated_error"] <= 1e-6 and out["model_record"]["NE"] == out["elements"]
@@ -58,10 +60,12 @@ def test_frequencies_plane_override_and_scene(tmp_path, capsys):
     scene.write_text("[beam]\nlength = 10.0\narea = 7.3025e-5\nsecond_moment = 8.0265e-9\n"
                      "density = 2653.8\nyoungs_modulus = 6.9268e10\nhub_radius = 1.0\n"
                      "plane = 'in'\n")
+    # the identity ω²_out = ω²_in + Ω² is the simplified model's
     inside = run_json(capsys, ["frequencies", "--model", "foam", "--omega", "2", "--scene",
-                               str(scene), "--elements", "60", "--json"])
+                               str(scene), "--elements", "60", "--simplified", "--json"])
     outside = run_json(capsys, ["frequencies", "--model", "foam", "--omega", "2", "--scene",
-                                str(scene), "--elements", "60", "--plane", "out", "--json"])
+                                str(scene), "--elements", "60", "--plane", "out",
+                                "--simplified", "--json"])
     assert outside["plane"] == "out"
     np.testing.assert_allclose(np.array(outside["eigenvalues_rad2_s2"]) - 4.0,
                                inside["eigenvalues_rad2_s2"], rtol=1e-10)
@@ -83,7 +87,7 @@ def test_critical_speed_json(capsys):
 def test_campbell_csv_and_plot(tmp_path, capsys):
     csv_path, png = tmp_path / "c.csv", tmp_path / "c.png"
     assert main(["campbell", "--method", "fe", "--model", "tlam", "--omega-max", "20",
-                 "--points", "41", "--elements", "60", "--csv", str(csv_path),
+                 "--points", "41", "--elements", "60", "--simplified", "--csv", str(csv_path),
                  "--plot", str(png)]) == 0
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     rows = list(csv.DictReader(csv_path.open()))
@@ -101,7 +105,8 @@ def test_modes_vtu(tmp_path, capsys):
     path = tmp_path / "m.vtu"
     assert main(["modes", "--method", "fe", "--omega", "1", "--vtu", str(path)]) == 0
     out = capsys.readouterr().out
-    assert path.exists() and "wrote 5 foam mode shapes" in out
+    assert path.exists() and "wrote 5 foam full-model mode shapes" in out
+    assert "axial field included: it changes the lowest 5 modes by 2.9e-06" in out
     # the shapes' frequencies with the estimate of the mesh they were written on
     assert main(["frequencies", "--model", "foam", "--omega", "1", "--json"]) == 0
     spectrum = json.loads(capsys.readouterr().out)
@@ -140,6 +145,7 @@ def test_not_met_advice_names_the_largest_part_of_the_budget(capsys):
     coarse = capsys.readouterr().out.strip().splitlines()[-1]
     assert coarse.startswith("NOT MET") and "drop --elements" in coarse
     assert "axial" not in coarse
-    assert main(["frequencies", "--model", "foam", "--omega", "1"]) == 0
-    default = capsys.readouterr().out.strip().splitlines()[-1]
-    assert default.startswith("NOT MET") and "leaves out the axial field: --full" in default
+    assert main(["frequencies", "--model", "foam", "--omega", "1", "--simplified"]) == 0
+    simplified = capsys.readouterr().out.strip().splitlines()[-1]
+    assert simplified.startswith("NOT MET") and "leaves out the axial field" in simplified
+    assert "drop --simplified" in simplified

@@ -41,10 +41,21 @@ def test_the_printed_runs_integrator_error_is_in_the_budget(capsys, extra, low, 
 def test_a_text_answer_that_misses_its_tolerance_says_why(capsys):
     # the simplified model is 5e-5 m from the full one on this slew, above the 1e-6 m default:
     # the text output names the largest part of the budget and what to change
-    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20"]) == 0
+    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20",
+                 "--simplified"]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("NOT MET: total estimated error") and "axial_field" in last
-    assert "--full" in last
+    assert "drop --simplified" in last
+
+
+def test_the_axial_field_is_built_when_it_matters(capsys):
+    # the same slew without --simplified: the measured 5e-5 m exceeds the tolerance, so the
+    # full model is flown and the answer meets 1e-6 m
+    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert ", full model (" in lines[0]
+    assert any(line.startswith("axial field included: it changes the tip by") for line in lines)
+    assert ["met", "True"] in [line.split() for line in lines]
 
 
 def test_an_unmeasurable_integrator_share_is_said(capsys):
@@ -121,7 +132,7 @@ def test_run_that_uses_up_its_budget_exits_1_without_output(tmp_path, capsys):
     # 1000 (the modes are fixed: the selector's choice for 1e-6 m would be refused up front)
     path = tmp_path / "t.csv"
     assert main(["simulate", "torque", "--model", "foam", "--modes", "5", "--max-steps",
-                 "1000", "--csv", str(path)]) == 1
+                 "1000", "--simplified", "--csv", str(path)]) == 1
     err = capsys.readouterr().err
     assert "step budget of 1000 steps exhausted" in err and err.count("\n") == 1
     assert not path.exists()

@@ -120,11 +120,11 @@ def test_selected_frequencies_equal_flexsat_frequencies(tmp_path, capsys):
     numbers and the same estimate (the simplified model's axial effect included)."""
     out = tmp_path / "f"
     assert main(["sweep", "--kind", "frequencies", "--param", "omega=1.5", "--count", "3",
-                 "--out", str(out)]) == 0
+                 "--simplified", "--out", str(out)]) == 0
     report = capsys.readouterr().out
     assert "1 of 1 answers not meeting their tolerance (met = False, 1 by the axial" in report
     assert main(["frequencies", "--method", "amm", "--model", "foam", "--omega", "1.5",
-                 "--count", "3", "--json"]) == 0
+                 "--count", "3", "--simplified", "--json"]) == 0
     single = json.loads(capsys.readouterr().out)
     row = _rows(out)[0]
     assert int(row["model_modes"]) == single["modes"] == single["model_record"]["n"]
@@ -136,6 +136,18 @@ def test_selected_frequencies_equal_flexsat_frequencies(tmp_path, capsys):
     assert float(row["total_estimated_error_rel"]) == single["total_estimated_error"]
     assert row["met"] == str(single["met"]) == "False"
     assert _summary(out)["not_met"] == 1 and _summary(out)["not_met_cases"] == [0]
+    # without --simplified the case builds the axial field, as the command does
+    auto = tmp_path / "auto"
+    assert main(["sweep", "--kind", "frequencies", "--param", "omega=1.5", "--count", "3",
+                 "--out", str(auto)]) == 0
+    capsys.readouterr()
+    assert main(["frequencies", "--method", "amm", "--model", "foam", "--omega", "1.5",
+                 "--count", "3", "--json"]) == 0
+    single = json.loads(capsys.readouterr().out)
+    row = _rows(auto)[0]
+    assert row["model_full"] == "True" and single["full"] is True and row["met"] == "True"
+    for k in range(3):
+        assert float(row[f"mode{k + 1}_frequency_hz"]) == single["frequencies_hz"][k]
 
 
 def _stubby():

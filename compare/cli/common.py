@@ -120,10 +120,22 @@ def amm_options(parser: argparse.ArgumentParser, hub: bool) -> None:
         full_option(parser, "both routes")
 
 
-def full_option(parser: argparse.ArgumentParser, routes: str = "fe") -> None:
-    """``--full``: the full model (axial field and Coriolis coupling)."""
-    parser.add_argument("--full", action="store_true",
-                        help=f"full model with the axial field and Coriolis coupling ({routes})")
+def full_option(parser: argparse.ArgumentParser, routes: str = "fe",
+                measured: bool = True) -> None:
+    """``--full`` / ``--simplified``: with the axial field and Coriolis coupling, or without.
+
+    Neither leaves ``args.full`` at None: the command includes the axial field when its
+    measured effect exceeds the tolerance (``measured``), as ``flexsat run`` does.
+    """
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--full", dest="full", action="store_const", const=True, default=None,
+                       help=f"full model with the axial field and Coriolis coupling ({routes})"
+                       + ("; default: included when its measured effect exceeds the "
+                          "tolerance" if measured else ""))
+    group.add_argument("--simplified", dest="full", action="store_const", const=False,
+                       help="inextensible beam, axial field left out"
+                       + (" (its measured effect is still reported and counted in the "
+                          "total error)" if measured else ""))
 
 
 def check_route_sizes(args: argparse.Namespace) -> None:

@@ -12,6 +12,7 @@ from compare.cli.common import (
     RunFailure,
     UsageError,
     check_size,
+    full_option,
     real,
     scene_of,
 )
@@ -72,16 +73,22 @@ def _simulate(args: argparse.Namespace) -> str:
             f"(step capped at {exc.step_s:.3g} s by {exc.cap_reason}), beyond "
             f"the budget of {max_steps}: shorten --t-end or raise --max-steps")
 
+    full = args.full
+    if args.integrator == "residual":
+        if full:
+            raise UsageError("flexsat: error: --integrator residual holds high bending modes "
+                             "quasi-static in the simplified model: not with --full")
+        full = False  # the method asked for is the simplified model's
     try:
         selected = commands.maneuver_model(scene, maneuver, args.model, t_end,
                                            atol_tip_m=args.atol_tip, modes=args.modes,
-                                           full=args.full,
+                                           full=full,
                                            # the selection's check runs (richer basis, axial
                                            # field) get at least the default budget
                                            max_steps=max(max_steps, DEFAULT_MAX_STEPS))
     except StepBudgetError as exc:
         raise refused(exc) from None
-    modes = selected.model.size
+    modes, full = selected.model.size, selected.model.full
 
     def fly(model: str):
         from compare.output.progress import TimeProgress
@@ -89,7 +96,7 @@ def _simulate(args: argparse.Namespace) -> str:
         progress = TimeProgress(t_end, f"{model.upper()} {args.maneuver}")  # a terminal only
         try:
             trajectory = maneuver_runs.run(satellite, maneuver, model, t_end, modes,
-                                           args.full, args.integrator, args.samples, max_steps,
+                                           full, args.integrator, args.samples, max_steps,
                                            args.cutoff, progress=progress)
         except StepBudgetError as exc:
             raise refused(exc) from None
@@ -123,10 +130,11 @@ def _simulate(args: argparse.Namespace) -> str:
         return to_json(summary)
     lines = [f"{args.model.upper()} {title}, {t_end:g} s, {modes} modes "
              f"({'explicit' if args.modes is not None else 'chosen'}), "
-             f"{'full' if args.full else 'simplified'} model ({trajectory.method} "
+             f"{'full' if full else 'simplified'} model ({trajectory.method} "
              "integrator)"]
     lines += [f"  {key:<26} {value}" for key, value in summary.items()
               if key not in ("model_record", "error_budget", "warnings")]
+    lines += [note for note in selected.model.notes if note.startswith("axial field included")]
     lines += [f"warning: {text}" for text in summary["warnings"]]
     if not summary["met"]:
         lines.append(_not_met(summary))
@@ -137,7 +145,8 @@ def _not_met(summary: dict) -> str:
     """One line: by how much the answer misses its tolerance, and what to change."""
     parts = {k: v for k, v in summary["error_budget"].items() if v is not None}
     largest = max(parts, key=parts.get) if parts else None
-    advice = {"axial_field": "the simplified model leaves out the axial field: --full",
+    advice = {"axial_field": "the simplified model leaves out the axial field: drop "
+                             "--simplified",
               "discretization": "too few modes: drop --modes (or give more)",
               "integrator": "the integrator asked for: --integrator auto"}.get(largest, "")
     total = summary["total_estimated_error"]
@@ -171,7 +180,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         q.add_argument("--atol-tip", type=float, dest="atol_tip", metavar="M",
                        help="tip-deflection tolerance in metres the chosen modes must meet "
                        "(default 1e-6); explicit --modes win and are still estimated")
-        q.add_argument("--full", action="store_true", help="include the axial field")
+        full_option(q, "amm")
         q.add_argument("--integrator",
                        choices=["auto", "exponential", "compiled", "scipy", "residual"],
                        default="auto",

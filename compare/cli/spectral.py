@@ -79,6 +79,9 @@ def _accuracy_line(payload: dict) -> str:
             f"{'explicit' if record['explicit'] else 'chosen'} model {record['route']} "
             f"{'n' if record['route'] == 'amm' else 'NE'} = "
             f"{record.get('n', record.get('NE'))}")
+    # the user did not ask for the full model: say why it was built
+    line += "".join(f"\n{note}" for note in record["notes"]
+                    if note.startswith("axial field included"))
     if not payload["met"]:
         line += (f"\nNOT MET: total estimated error {payload['total_estimated_error']:.1e} > "
                  f"{payload['tolerance']:.1e}" + _advice(payload["error_budget"],
@@ -91,7 +94,7 @@ def _advice(budget: dict, explicit: bool, route: str) -> str:
     parts = {k: v for k, v in budget.items() if v is not None}
     largest = max(parts, key=parts.get) if parts else None
     if largest == "axial_field":
-        return " (the simplified model leaves out the axial field: --full, or flexsat run)"
+        return " (the simplified model leaves out the axial field: drop --simplified)"
     if largest == "discretization" and explicit:
         flag = "--modes" if route == "amm" else "--elements"
         return f" (too coarse a model: drop {flag} and the tolerance chooses it, or give more)"
@@ -192,7 +195,7 @@ def _campbell(args: argparse.Namespace) -> str:
                 scene_of(args), method, args.plane, args.model,
                 [float(speeds.min()), float(speeds.max())], args.count, _rtol(args),
                 modes=modes, elements=args.elements if method == "fe" else None,
-                full=bool(args.full))
+                full=args.full)
 
         try:
             answer = choose(args.modes if method == "amm" else None)
@@ -205,10 +208,10 @@ def _campbell(args: argparse.Namespace) -> str:
         if method == "fe":
             beam = fe_beam(scene_of(args), args.plane)
             return study.fe_campbell(beam, args.model, speeds, args.count, answer.model.size,
-                                     orders, full=args.full)
+                                     orders, full=answer.model.full)
         satellite = amm_satellite(scene_of(args), args.plane)
         return study.amm_campbell(satellite, args.model, speeds, args.count,
-                                  answer.model.size, args.full, orders)
+                                  answer.model.size, answer.model.full, orders)
 
     data = run(args.method)
     others = [run("amm" if args.method == "fe" else "fe")] if args.compare else []
@@ -244,6 +247,8 @@ def _campbell(args: argparse.Namespace) -> str:
                          else _advice({"discretization": answer.estimated_error,
                                        **answer.budget},
                                       answer.model.explicit, answer.model.route))))
+        lines += [f"{method} {note}" for note in answer.model.notes
+                  if note.startswith("axial field included")]
     if data.neighbour_mac.min() < 0.9:
         step, mode = np.unravel_index(np.argmin(data.neighbour_mac), data.neighbour_mac.shape)
         lines.append(f"warning: mode tracking is ambiguous between {data.omega_rad_s[step]:.6g} "
@@ -286,12 +291,13 @@ def _modes(args: argparse.Namespace) -> str:
                                             args.count, rtol=_rtol(args), modes=None,
                                             elements=args.elements, hub="prescribed",
                                             full=args.full)
+    full = spectrum["model_record"]["full"]
     with atomic_path(args.vtu) as tmp:
         payload = fe_payloads.write_modes(tmp, beam, args.omega, args.model, args.count,
-                                          spectrum["model_record"]["NE"], full=args.full)
+                                          spectrum["model_record"]["NE"], full=full)
         # the message is built before the file is renamed into place: a failure here leaves
         # no file behind
-        model = f"{args.model} full-model" if args.full else args.model
+        model = f"{args.model} full-model" if full else args.model
         text = (f"wrote {payload['count']} {model} mode shapes at {args.omega:g} rad/s to "
                 f"{args.vtu}: {_mode_list(spectrum)}\n{_accuracy_line(spectrum)}")
     return text
@@ -333,7 +339,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser("critical-speed", help="spin speed where the lowest omega^2 reaches 0")
     route_options(p, methods=("fe", "amm"))
     amm_options(p, hub=False)
-    full_option(p)
+    # the axial field does not move the critical speed: nothing to measure
+    full_option(p, measured=False)
     p.add_argument("--model", choices=_MODELS, default="tlam")
     _rtol_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import os
 
-from compare.cli.common import RunFailure, UsageError
+from compare.cli.common import RunFailure, UsageError, full_option
 
 __all__ = ["register"]
 
@@ -133,9 +133,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--model", choices=["foam", "tlam", "natural"], default="foam")
     p.add_argument("--method", choices=["amm", "fe"], default="amm",
                    help="route of frequency cases (maneuvers are amm)")
-    p.add_argument("--full", action="store_true",
-                   help="full model (axial field); without it the simplified model, with "
-                   "the axial field's measured effect counted in the estimated error")
+    full_option(p, "amm and fe")
     p.add_argument("--rtol", type=float, metavar="R",
                    help="frequency cases: relative tolerance the chosen model must meet "
                    "(default 1e-6); a swept or given modes/elements wins and is still "

@@ -1,6 +1,8 @@
 """The selector behind the older commands (``frequencies``, ``critical-speed``,
 ``campbell``, ``simulate``): the same JSON as before plus ``estimated_error``, ``tolerance``,
-``error_budget`` and a ``model`` object. Explicit ``--modes``/``--elements``/``--full`` win."""
+``error_budget`` and a ``model`` object. Explicit ``--modes``/``--elements``/``--full``/
+``--simplified`` win; without ``--full`` or ``--simplified`` the axial field is built when its
+measured effect exceeds the tolerance, as in ``flexsat run``."""
 
 from __future__ import annotations
 
@@ -24,15 +26,18 @@ def accuracy_fields(answer: Answer) -> dict:
 def frequencies_payload(scene: Scene, method: str, plane: str | None, model: str,
                         omega_rad_s: float, count: int, *, rtol: float | None,
                         modes: int | None, elements: int | None, hub: str | None,
-                        full: bool) -> dict:
-    """``flexsat frequencies --json`` with the model chosen for ``rtol`` (default 1e-6)."""
+                        full: bool | None) -> dict:
+    """``flexsat frequencies --json`` with the model chosen for ``rtol`` (default 1e-6).
+
+    ``full=None`` includes the axial field when its measured effect exceeds the tolerance.
+    """
     from compare.selection.spectral import select_spectrum
 
     plane = plane or scene.plane
     hub = hub or "prescribed"
     answer = select_spectrum(scene, plane, hub, model, [omega_rad_s], count,
                              rtol or DEFAULT_RTOL, route=method, modes=modes,
-                             elements=elements, full=True if full else False)
+                             elements=elements, full=full)
     if answer.model.route == "fe":
         from compare.routes import fe_payloads
 
@@ -56,13 +61,14 @@ def frequencies_payload(scene: Scene, method: str, plane: str | None, model: str
 
 def critical_speed_payload(scene: Scene, method: str, plane: str | None, model: str, *,
                            rtol: float | None, modes: int | None,
-                           elements: int | None, full: bool = False) -> dict:
+                           elements: int | None, full: bool | None = False) -> dict:
     """``flexsat critical-speed --json`` with the model chosen for ``rtol``."""
     from compare.selection.critical import select_critical_speed
 
     plane = plane or scene.plane
+    # None (not asked): the simplified model, which has the same critical speed
     answer = select_critical_speed(scene, plane, model, rtol or DEFAULT_RTOL, route=method,
-                                   modes=modes, elements=elements, full=full)
+                                   modes=modes, elements=elements, full=bool(full))
     size = {"modes": answer.model.size} if answer.model.route == "amm" else {
         "elements": answer.model.size}
     return {"critical_speed_rad_s": answer.value["critical_speed_rad_s"], "method": method,
@@ -71,27 +77,33 @@ def critical_speed_payload(scene: Scene, method: str, plane: str | None, model: 
 
 def campbell_model(scene: Scene, method: str, plane: str | None, model: str, ends,
                    count: int, rtol: float | None, *, modes: int | None,
-                   elements: int | None, full: bool) -> Answer:
+                   elements: int | None, full: bool | None) -> Answer:
     """The model of a Campbell sweep on ``method``'s route, chosen at both ends of the sweep.
 
-    Explicit ``modes``/``elements`` win and are still estimated. The axial field follows
-    ``full`` (it is not measured here: the sweep's own output reports its accuracy).
+    Explicit ``modes``/``elements`` win and are still estimated. The axial field's effect is
+    measured at both ends (the Coriolis coupling grows with the spin, so the fast end
+    bounds it): ``full=None`` includes the field when the effect exceeds the tolerance,
+    ``full=False`` leaves it out and counts it in the total error.
     """
     from compare.selection.spectral import select_spectrum
 
     return select_spectrum(scene, plane or scene.plane, "prescribed", model, list(ends), count,
                            rtol or DEFAULT_RTOL, route=method, modes=modes, elements=elements,
-                           full=full, measure_axial=False, kind="campbell")
+                           full=full, kind="campbell")
 
 
 def maneuver_model(scene: Scene, maneuver, model: str, t_end_s: float, *,
-                   atol_tip_m: float | None, modes: int | None, full: bool,
+                   atol_tip_m: float | None, modes: int | None, full: bool | None,
                    max_steps: int | None = None) -> Answer:
-    """The selected (or explicit) number of modes for a maneuver and its estimate."""
+    """The selected (or explicit) number of modes for a maneuver and its estimate.
+
+    ``full=None`` includes the axial field when its measured effect on the tip exceeds the
+    tolerance.
+    """
     from compare.selection.maneuvers import select_maneuver
 
     kind = "spin-up" if maneuver.hub == "prescribed" else "torque-slew"
     return select_maneuver(scene, maneuver, model, t_end_s, atol_tip_m or DEFAULT_ATOL_TIP_M,
-                           modes=modes, full=True if full else False, kind=kind,
+                           modes=modes, full=full, kind=kind,
                            max_steps=max_steps)
 

@@ -35,9 +35,10 @@ class Case:
     model : {"foam", "tlam", "natural"}
     method : {"amm", "fe"}
         Route; maneuvers are assumed-mode only.
-    full : bool
-        Full model (axial field). False is the simplified model, as in ``flexsat
-        frequencies``/``simulate`` without ``--full``: the axial field's effect is still
+    full : bool or None
+        Full model (axial field). None, as in ``flexsat frequencies``/``simulate`` without
+        ``--full`` or ``--simplified``, builds the axial field when its measured effect
+        exceeds the tolerance; False is the simplified model, the axial field's effect still
         measured and counted in the total estimated error.
     count : int
         Frequencies reported (frequency cases).
@@ -55,7 +56,7 @@ class Case:
     kind: str
     model: str
     method: str
-    full: bool
+    full: bool | None
     count: int
     scene: Scene
     settings: dict = field(default_factory=dict)
@@ -71,7 +72,7 @@ class Case:
         return hashlib.sha256(text.encode()).hexdigest()[:20]
 
 
-def make_case(index: int, kind: str, model: str, method: str, full: bool, count: int,
+def make_case(index: int, kind: str, model: str, method: str, full: bool | None, count: int,
               scene: Scene, settings: dict, varied: dict) -> Case:
     """The case of one grid point: structure fields go into the scene, the rest into settings."""
     from compare.sweeps.grid import INTEGER_PARAMETERS, PARAMETERS

@@ -31,7 +31,11 @@ SUMMARY_NAME = "summary.json"
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """What to sweep: the case kind and route, the base scene, and the varied parameters."""
+    """What to sweep: the case kind and route, the base scene, and the varied parameters.
+
+    ``full`` as in :class:`compare.sweeps.cases.Case`: None lets each case decide on the
+    axial field, True builds it, False leaves it out (its effect measured).
+    """
 
     kind: str
     parameters: tuple[Parameter, ...]
@@ -39,7 +43,7 @@ class SweepSpec:
     scene_source: str | None = None
     model: str = "foam"
     method: str = "amm"
-    full: bool = False
+    full: bool | None = None
     count: int = 5
     settings: dict = field(default_factory=dict)
     rtol: float | None = None
@@ -123,7 +127,7 @@ def _warm(spec: SweepSpec) -> None:
     from amm.simulation import simulate
 
     # the selection flies the simplified and the full model (the axial field's effect)
-    for full in {spec.full, True}:
+    for full in {bool(spec.full), True}:
         simulate(amm.PAPER_SATELLITE, TorqueSlew(1.0, 1.0), "foam", 1e-3, full=full,
                  samples=2)
 
