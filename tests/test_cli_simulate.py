@@ -175,3 +175,16 @@ def test_a_scene_without_hub_inertia_spins_up_but_refuses_a_torque_slew(capsys):
     err = capsys.readouterr().err
     assert "the torque slew turns a free hub, whose [hub] inertia the scene does not give" \
         in err and err.count("\n") == 1
+
+
+def test_not_met_advice_for_the_axial_field_names_what_left_it_out():
+    # --simplified left it out: drop it; --integrator residual (simplified only) left it out:
+    # the advice must not name an option the user never gave
+    from compare.cli.maneuvers import _not_met
+
+    summary = {"error_budget": {"discretization": 1e-7, "axial_field": 4e-5},
+               "total_estimated_error": 4.01e-5, "tolerance": 1e-6, "error_units": "m"}
+    assert _not_met(summary).endswith("(the simplified model leaves out the axial field: "
+                                      "drop --simplified)")
+    residual = _not_met(summary, residual=True)
+    assert "--simplified" not in residual and "--integrator auto" in residual

@@ -137,16 +137,18 @@ def _simulate(args: argparse.Namespace) -> str:
     lines += [note for note in selected.model.notes if note.startswith("axial field included")]
     lines += [f"warning: {text}" for text in summary["warnings"]]
     if not summary["met"]:
-        lines.append(_not_met(summary))
+        lines.append(_not_met(summary, args.integrator == "residual" and args.full is None))
     return "\n".join(lines)
 
 
-def _not_met(summary: dict) -> str:
-    """One line: by how much the answer misses its tolerance, and what to change."""
+def _not_met(summary: dict, residual: bool = False) -> str:
+    """One line: by how much the answer misses its tolerance, and what to change
+    (``residual``: the simplified model came with ``--integrator residual``)."""
     parts = {k: v for k, v in summary["error_budget"].items() if v is not None}
     largest = max(parts, key=parts.get) if parts else None
-    advice = {"axial_field": "the simplified model leaves out the axial field: drop "
-                             "--simplified",
+    advice = {"axial_field": "the simplified model leaves out the axial field: "
+                             + ("--integrator residual flies the simplified model only; "
+                                "--integrator auto" if residual else "drop --simplified"),
               "discretization": "too few modes: drop --modes (or give more)",
               "integrator": "the integrator asked for: --integrator auto"}.get(largest, "")
     total = summary["total_estimated_error"]
