@@ -59,3 +59,22 @@ def test_linearize_refuses_an_extension_it_cannot_write(tmp_path, capsys):
     assert main(["linearize", "--out", str(tmp_path / "p.csv")]) == 2
     assert "--out must end in one of .npz, .mat, .json" in capsys.readouterr().err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_plant_without_axial_stiffness_does_not_invent_its_effect(tmp_path, capsys):
+    # a scene given as ρA and EI has no EA (its satellite carries a placeholder): the
+    # simplified plant says the axial field is left out, unmeasured, rather than printing
+    # what the placeholder would do (1.7e-2 here); with EA (Table I) the effect is a number
+    scene = tmp_path / "s.toml"
+    scene.write_text("[beam]\nlength = 10.0\nmass_per_length_kg_m = 0.19379\n"
+                     "bending_stiffness_n_m2 = 556.0\nhub_radius = 1.0\n[hub]\ninertia = 500.0\n")
+    out = tmp_path / "p.json"
+    assert main(["linearize", "--scene", str(scene), "--omega", "1", "--out", str(out)]) == 0
+    assert "axial field left out (the structure gives no axial stiffness)" in \
+        capsys.readouterr().out
+    assert json.loads(out.read_text())["axial_field_effect_rel"] is None
+    paper = tmp_path / "paper.json"
+    assert main(["linearize", "--omega", "1", "--out", str(paper)]) == 0
+    assert "axial field left out: with it (--full) these modes move by up to" in \
+        capsys.readouterr().out
+    assert json.loads(paper.read_text())["axial_field_effect_rel"] > 1e-8

@@ -366,3 +366,21 @@ def test_fe_poles_do_not_depend_on_the_blas_thread_count():
             plant = linearize_fe(BEAM, SAT.hub_inertia, 1.0, "foam", modes=5, elements=104)
         poles.append(np.array(plant.elastic_eigenvalues_rad2_s2))
     assert np.allclose(poles[0], poles[1], rtol=1e-12, atol=0)
+
+
+@pytest.mark.parametrize(("omega", "model"), [(1.0, "foam"), (3.0, "foam"), (1.5, "tlam")])
+def test_a_simplified_plant_says_what_the_axial_field_would_change(omega, model):
+    # the effect, checked against the free-hub frequencies of amm.frequencies (another path
+    # to the same two eigenproblems), full against simplified, mode by mode: the lowest
+    # five full modes are the bending ones here (the first axial one is at ~800 rad/s)
+    plant = linearize_amm(SAT, omega, model, modes=5)
+    simplified = amm.frequencies(SAT, omega, model, modes=5, hub="free")
+    full = amm.frequencies(SAT, omega, model, modes=5, hub="free", full=True)
+    a = np.sqrt(np.abs(simplified.eigenvalues_rad2_s2))
+    b = np.sqrt(np.abs(full.eigenvalues_rad2_s2[:5]))
+    expected = float(np.max(np.abs(a - b) / b))
+    assert plant.axial_field_effect == pytest.approx(expected, rel=1e-4)
+    assert expected > 1e-8  # a real effect, not round-off, so the comparison means something
+    assert f"axial field left out: with it (--full) these modes move by up to " \
+           f"{expected:.1e}" in plant.accuracy
+    assert linearize_amm(SAT, omega, model, modes=5, full=True).axial_field_effect is None

@@ -68,7 +68,8 @@ def _linearize(args: argparse.Namespace) -> str:
     check_spin(scene, args.omega, "--omega")
     if args.method == "amm":
         plant = linearize_amm(amm_satellite(scene, args.plane), args.omega, args.model,
-                              modes=modes, full=args.full, damping=damping, outputs=outputs)
+                              modes=modes, full=args.full, damping=damping, outputs=outputs,
+                              axial_known=scene.axial_known)
     else:
         if scene.hub_inertia is None:
             raise UsageError("flexsat: error: the scene has no [hub] inertia, which the free "

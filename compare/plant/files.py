@@ -48,6 +48,7 @@ def _metadata(plant: Plant) -> dict:
         "growth_rate_1_s": plant.growth_rate_1_s,
         "verdict": plant.verdict,
         "accuracy": plant.accuracy,
+        "axial_field_effect_rel": plant.axial_field_effect,
         "rigid_inertia_kg_m2": plant.rigid_inertia_kg_m2,
         "dc_gain_rigid_mode_removed": plant.dc_gain(),
     }

@@ -87,6 +87,10 @@ class Plant:
         for a mode whose ω² changes sign between the two (stability not resolved).
     accuracy : str
         What limits the accuracy of the numbers (truncation, mesh), with the worst estimate.
+    axial_field_effect : float or None
+        Simplified plants: the worst relative change of √|ω_k²| the axial field makes (the
+        full assumed-mode plant on the same n, each mode against its nearest one); None when
+        it was not measured (full plant, FE route, or no axial stiffness given).
     """
 
     A: np.ndarray
@@ -115,6 +119,7 @@ class Plant:
     verdict: str
     eigenvalue_errors: tuple[float, ...]
     accuracy: str
+    axial_field_effect: float | None = None
 
     @property
     def elastic_frequencies_hz(self) -> tuple[float | None, ...]:
@@ -287,7 +292,7 @@ def _worst(errors: tuple[float, ...]) -> str:
 
 
 def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, elements,
-           errors, accuracy) -> Plant:
+           errors, accuracy, axial_effect=None) -> Plant:
     order = space.A.shape[0] // 2
     elastic = order - 1
     state = ("rigid",) + tuple(f"mode_{k}" for k in range(1, elastic + 1))
@@ -304,7 +309,8 @@ def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, 
         damping=tuple(float(z) for z in space.damping),
         elastic_eigenvalues_rad2_s2=tuple(float(v) for v in space.eigenvalues_rad2_s2),
         poles=_frozen(poles, dtype=complex), stable=stable, growth_rate_1_s=growth,
-        verdict=verdict, eigenvalue_errors=tuple(errors), accuracy=accuracy)
+        verdict=verdict, eigenvalue_errors=tuple(errors), accuracy=accuracy,
+        axial_field_effect=axial_effect)
 
 
 def _frozen(array: np.ndarray, dtype: type = float) -> np.ndarray:
@@ -325,7 +331,7 @@ def _check_common(omega_rad_s: float, model: str) -> float:
 
 def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: int = 5,
                   full: bool = False, damping: float | Sequence[float] = 0.0,
-                  outputs: Sequence[str] | None = None) -> Plant:
+                  outputs: Sequence[str] | None = None, axial_known: bool = True) -> Plant:
     """The assumed-mode plant about steady spin Ω0, hub free (no truncation of the n modes).
 
     Parameters
@@ -345,6 +351,9 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
         Modal damping ratio ζ, in [0, 1): one for all elastic modes or one per mode.
     outputs : sequence of str, optional
         Output names (:data:`OUTPUTS`); default hub angle, hub rate, tip deflection.
+    axial_known : bool
+        False when the satellite's axial stiffness is a placeholder (a scene that gives
+        none): a simplified plant then does not measure the axial field's effect.
 
     Returns
     -------
@@ -385,12 +394,36 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
     note = "" if shrinking else (
         f"; the gaps to n = {richer} and {richest} do not shrink for every mode (the tail "
         f"is summed with ratio {TAIL_RATIO_CAP}): add modes before trusting these")
+    effect, axial = None, ""
+    if not full:
+        effect = _axial_field_effect(satellite, matrices.modes, omega, model,
+                                     space.eigenvalues_rad2_s2) if axial_known else None
+        axial = ("; axial field left out (the structure gives no axial stiffness)"
+                 if effect is None else
+                 f"; axial field left out: with it (--full) these modes move by up to "
+                 f"{effect:.1e} (relative √|ω²|, same n)")
     return _plant(space, outputs=names, omega0=omega, route="amm", model=model,
                   plane=satellite.plane, full=full, assumed_modes=matrices.modes,
-                  elements=None, errors=errors,
+                  elements=None, errors=errors, axial_effect=effect,
                   accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
                             f"checked against n = {richer} and {richest}: {_worst(errors)}"
-                            f"{note}; the highest modes of the state are the least accurate"))
+                            f"{note}; the highest modes of the state are the least accurate"
+                            f"{axial}"))
+
+
+def _axial_field_effect(satellite, n: int, omega: float, model: str,
+                        values: np.ndarray) -> float | None:
+    """Worst relative change of √|ω²| the axial field makes to a simplified plant's modes
+    (the full model's free-hub modes on the same n, gyroscopic when spinning, each mode
+    against its nearest full one); None when the satellite gives no axial stiffness."""
+    import amm
+
+    try:
+        matrices = amm.modal_matrices(satellite, n, axial=True)
+    except ValueError:
+        return None
+    full = amm.frequencies_from_matrices(matrices, omega, model, hub="free", full=True)
+    return float(np.max(relative_errors(values, full.eigenvalues_rad2_s2, nearest=True)))
 
 
 def richer_assumed_modes(n: int) -> int:
@@ -479,4 +512,5 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                             f"NE = {meshes[0]} and {meshes[1]}, eigenvalues ~h^p with p "
                             f"observed in [2, 4]): {_worst(errors)}; modal "
                             f"truncation to {modes} elastic modes: the response above the "
-                            "highest kept frequency is missing"))
+                            "highest kept frequency is missing; axial field left out, not "
+                            "measured on this route (--method amm measures it)"))
