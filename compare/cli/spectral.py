@@ -186,7 +186,7 @@ def _campbell(args: argparse.Namespace) -> str:
 
     chosen, fallback = {}, {}
 
-    def run(method: str):
+    def run(method: str, full: bool | None):
         # the model is chosen for --rtol at both ends of the sweep (explicit sizes win);
         # without --rtol a sweep the selector cannot converge falls back to the paper's
         # n = 5, estimated and flagged, rather than refusing a diagram
@@ -195,7 +195,7 @@ def _campbell(args: argparse.Namespace) -> str:
                 scene_of(args), method, args.plane, args.model,
                 [float(speeds.min()), float(speeds.max())], args.count, _rtol(args),
                 modes=modes, elements=args.elements if method == "fe" else None,
-                full=args.full)
+                full=full)
 
         try:
             answer = choose(args.modes if method == "amm" else None)
@@ -213,8 +213,10 @@ def _campbell(args: argparse.Namespace) -> str:
         return study.amm_campbell(satellite, args.model, speeds, args.count,
                                   answer.model.size, answer.model.full, orders)
 
-    data = run(args.method)
-    others = [run("amm" if args.method == "fe" else "fe")] if args.compare else []
+    data = run(args.method, args.full)
+    # the other route draws the model the first one chose: a comparison of two models would
+    # print their modelling difference as the routes' disagreement
+    others = [run("amm" if args.method == "fe" else "fe", data.full)] if args.compare else []
     header, rows = study.campbell_rows(data)
     wanted = [p for p in (args.plot, args.csv) if p]
     with atomic_paths(wanted) as staged:  # both files appear, or neither
