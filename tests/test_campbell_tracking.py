@@ -164,3 +164,14 @@ def test_an_amm_fallback_sweep_says_so_and_advises_the_mesh(capsys):
     # at 20 rad/s the axial field moves the lowest modes by 1.2e-3: the full model is drawn
     assert line.startswith("amm model amm n=5 full (fallback)") and "NOT MET" in line
     assert "--method fe" in line and "--modes" not in line
+
+
+def test_compared_routes_draw_the_same_model(capsys):
+    # the axial field moves the lowest modes by 7e-5 at 5 rad/s: the first route builds it,
+    # and the second draws the full model too, or their difference would be the field's
+    assert main(["campbell", "--compare", "--speeds", "0:5:6", "--count", "3"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    models = [line for line in lines if " model " in line and "(chosen)" in line]
+    assert len(models) == 2 and all(" full (chosen)" in line for line in models)
+    difference = next(line for line in lines if line.startswith("AMM route on the same"))
+    assert float(difference.split("difference ")[1].split()[0]) < 1e-6
