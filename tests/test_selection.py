@@ -379,3 +379,26 @@ def test_converged_frequencies_are_the_chosen_mesh_and_its_solve_bit_for_bit():
                                      choice.elements)
         assert np.array_equal(result.eigenvalues_rad2_s2, fresh.eigenvalues_rad2_s2)
         assert np.array_equal(result.mode_shapes, fresh.mode_shapes)
+
+
+def test_a_selection_solves_each_mesh_once(monkeypatch):
+    # 40 modes: the axial effect is measured on the chosen mesh and then the full model is
+    # built; its ladder starts from that mesh, which once meant a second simplified mesh
+    # choice and a second full solve of the same mesh. The answer is the same either way.
+    solved, chosen = [], []
+    frequencies, choose = fem_beam.frequencies, fem_beam.choose_elements
+
+    def counted(beam, omega, model, count, elements, full=False):
+        solved.append((omega, count, elements, full))
+        return frequencies(beam, omega, model, count, elements, full=full)
+
+    def counted_choice(*args, **kwargs):
+        chosen.append(args)
+        return choose(*args, **kwargs)
+
+    monkeypatch.setattr(fem_beam, "frequencies", counted)
+    monkeypatch.setattr(fem_beam, "choose_elements", counted_choice)
+    answer = spectral.select_spectrum(PAPER_SCENE, "in", "prescribed", "tlam", [2.5], 40, 1e-6,
+                                      route="fe")
+    assert answer.model.full and answer.model.size > 0
+    assert solved and len(solved) == len(set(solved)) and not chosen

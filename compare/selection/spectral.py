@@ -104,6 +104,50 @@ def fe_spectrum(scene: Scene, plane: str, model: str, speeds, count: int, elemen
     return results, np.array([r.eigenvalues_rad2_s2[:count] for r in results])
 
 
+class _FeSolves:
+    """The mesh solves of one selection, each made once.
+
+    With the axial field decided by measurement, one request solves the simplified mesh
+    (its choice), the full model on that mesh (the effect) and then the full model's ladder,
+    which starts from the same choice and estimates the same mesh first: at 100 modes on
+    2 272 elements the repeated choice and full solve were 3.5 of 12 s.
+    """
+
+    def __init__(self, scene: Scene, plane: str, model: str, count: int):
+        self.scene, self.plane, self.model, self.count = scene, plane, model, count
+        self._spectra: dict = {}
+        self._choices: dict = {}
+
+    def spectrum(self, speeds, elements: int, full: bool):
+        """As :func:`fe_spectrum` for this request's scene, plane, model and count."""
+        key = (tuple(speeds), int(elements), bool(full))
+        if key not in self._spectra:
+            self._spectra[key] = fe_spectrum(self.scene, self.plane, self.model, speeds,
+                                             self.count, elements, full)
+        return self._spectra[key]
+
+    def converged(self, omega: float, rtol: float):
+        """``fem_beam.converged_frequencies`` of the simplified beam (result, choice)."""
+        import fem_beam
+
+        result, choice = fem_beam.converged_frequencies(
+            fe_beam(self.scene, self.plane), omega, self.model, self.count, rtol)
+        self._choices[omega, rtol] = choice
+        self._spectra[(omega,), choice.elements, False] = (
+            [result], np.array([result.eigenvalues_rad2_s2[:self.count]]))
+        return result, choice
+
+    def choice(self, omega: float, rtol: float):
+        """``fem_beam.choose_elements`` of the simplified beam: the same choice as
+        :meth:`converged` made (one rule, deterministic)."""
+        import fem_beam
+
+        if (omega, rtol) not in self._choices:
+            self._choices[omega, rtol] = fem_beam.choose_elements(
+                fe_beam(self.scene, self.plane), self.model, omega, self.count, rtol)
+        return self._choices[omega, rtol]
+
+
 def _ladder(count: int, start: int = 4) -> list[int]:
     n, rungs = max(count, start), []
     while n <= MAX_MODES:
@@ -151,41 +195,38 @@ def _amm_select(scene, plane, hub, model, speeds, count, rtol, full, start=4,
     return None, f"n = {MAX_MODES} does not reach {rtol:g}", None
 
 
-def _fe_select(scene, plane, model, speeds, count, rtol, full):
-    import fem_beam
-
-    beam = fe_beam(scene, plane)
+def _fe_select(solves: _FeSolves, speeds, rtol, full):
     if not full and len(speeds) == 1:
         # one speed: the mesh check's solve is the answer (no second solve of the same mesh)
-        result, choice = fem_beam.converged_frequencies(beam, speeds[0], model, count, rtol)
+        result, choice = solves.converged(speeds[0], rtol)
         return choice.elements, max(choice.estimated_error, ROUNDOFF_FLOOR), [result]
-    choices = [fem_beam.choose_elements(beam, model, w, count, rtol) for w in speeds]
+    choices = [solves.choice(w, rtol) for w in speeds]
     elements = max(c.elements for c in choices)
     if full:
         # the mesh rule knows the bending part only: check the full model by Richardson and
         # refine until it meets the tolerance too
         for _ in range(6):
-            results, estimate = _fe_estimate(scene, plane, model, speeds, count, elements, True)
+            results, estimate = _fe_estimate(solves, speeds, elements, True)
             if estimate <= SAFETY * rtol:
                 return elements, estimate, results
             elements = 2 * elements
         raise ValueError(f"the full mesh model does not reach {rtol:g} with {elements} "
                          "elements")
-    results, _ = fe_spectrum(scene, plane, model, speeds, count, elements, full)
+    results, _ = solves.spectrum(speeds, elements, full)
     # each speed's estimate was made on its own mesh; on the largest it is no larger
     estimate = max(max(c.estimated_error for c in choices), ROUNDOFF_FLOOR)
     return elements, estimate, results
 
 
-def _fe_estimate(scene, plane, model, speeds, count, elements, full):
+def _fe_estimate(solves: _FeSolves, speeds, elements, full):
     """Richardson estimate (eigenvalue error ∝ h^p, p observed in [2, 4]) of the mesh of
     ``elements`` elements, against the meshes
     :func:`compare.selection.richardson.check_meshes` names."""
-    results, lam = fe_spectrum(scene, plane, model, speeds, count, elements, full)
-    meshes = check_meshes(elements, count)
-    _, check = fe_spectrum(scene, plane, model, speeds, count, meshes[0], full)
-    _, further = fe_spectrum(scene, plane, model, speeds, count, meshes[1], full)
-    scale = _scale(scene)
+    results, lam = solves.spectrum(speeds, elements, full)
+    meshes = check_meshes(elements, solves.count)
+    _, check = solves.spectrum(speeds, meshes[0], full)
+    _, further = solves.spectrum(speeds, meshes[1], full)
+    scale = _scale(solves.scene)
     gap = relative_gaps(*coarse_then_fine(lam, check, elements, meshes[0]), scale)
     gap_next = relative_gaps(*coarse_then_fine(check, further, meshes[0], meshes[1]), scale)
     error = float(np.max(error_from_gaps(elements, meshes, gap, gap_next)))
@@ -278,6 +319,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         route = "fe"
     reasons: list[str] = []
     wants_full = bool(full)
+    solves = _FeSolves(scene, plane, model, count)
 
     def attempt(use_full: bool, start: int = 4):
         reasons.clear()
@@ -311,10 +353,10 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
             else:
                 try:
                     if elements is not None:
-                        results, estimate = _fe_estimate(scene, plane, model, speeds, count,
+                        results, estimate = _fe_estimate(solves, speeds,
                                                          elements, use_full)
                         return "fe", elements, estimate, results
-                    ne, estimate, results = _fe_select(scene, plane, model, speeds, count,
+                    ne, estimate, results = _fe_select(solves, speeds,
                                                        rtol, use_full)
                     return "fe", ne, estimate, results
                 except SceneError:
@@ -333,7 +375,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     budget: dict = {}
     notes: list[str] = []
     if full is None and scene.axial_known:
-        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(solves, hub, speeds, chosen)
         if effect is None:
             notes.append("axial field effect could not be measured (assumed-mode route "
                          "refuses this structure); left out unbounded")
@@ -355,7 +397,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
                                     f"basis: {detail} <= {SAFETY:g} rtol"))
             budget["axial_field"] = effect
     elif full is False and scene.axial_known and measure_axial:
-        effect, detail = _axial_effect(scene, plane, hub, model, speeds, count, chosen)
+        effect, detail = _axial_effect(solves, hub, speeds, chosen)
         left_out.append(LeftOut("axial field (full model)", effect,
                                 "simplified model asked for; measured, full against "
                                 "simplified: " + (detail or "an unknown amount")))
@@ -394,7 +436,7 @@ def _check_request(speeds, count) -> None:
         raise ValueError(f"count must be an integer >= 1, got {count!r}")
 
 
-def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[float | None, str]:
+def _axial_effect(solves: _FeSolves, hub: str, speeds, chosen) -> tuple[float | None, str]:
     """Relative change of the lowest ``count`` modes when the axial field is added, and what
     it is in words (:func:`_axial_detail`; empty when it could not be measured).
 
@@ -402,6 +444,7 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
     resolves the low axial modes), full against simplified; for a sweep at its end speeds. More
     modes than :data:`MAX_MODES` are measured on the chosen mesh instead.
     """
+    scene, plane, model, count = solves.scene, solves.plane, solves.model, solves.count
     # the Coriolis coupling grows with the spin: a sweep is measured at its end speeds
     ends = [0, len(speeds) - 1] if len(speeds) > 2 else list(range(len(speeds)))
     speeds = tuple(speeds[i] for i in ends)
@@ -417,10 +460,10 @@ def _axial_effect(scene, plane, hub, model, speeds, count, chosen) -> tuple[floa
             # twice (at 100 modes on 2270 elements that is a second or two)
             simplified = np.array([r.eigenvalues_rad2_s2[:count] for r in chosen_results])
         else:
-            _, simplified = fe_spectrum(scene, plane, model, speeds, count, chosen[1], False)
+            _, simplified = solves.spectrum(speeds, chosen[1], False)
         # only the lowest `count` full modes (twice as many cost ~10x here): the words then
         # give the rank-wise change without naming the axial modes among them
-        results, full = fe_spectrum(scene, plane, model, speeds, count, chosen[1], True)
+        results, full = solves.spectrum(speeds, chosen[1], True)
     else:
         n = min(max(chosen[1] if chosen[0] == "amm" else 8, 8, count), MAX_MODES)
         try:
