@@ -199,7 +199,7 @@ PAPER = (None, PAPER_SCENE)
 
 def frequencies_case(group: str, case: str, scene_file, scene: Scene, *, model="foam",
                      omega=1.0, count=5, plane="in", method=None, modes=None, elements=None,
-                     full=False, rtol=1e-6, hub=None) -> Row:
+                     full=False, rtol=1e-6, hub=None, simplified=False) -> Row:
     args = ["frequencies", "--model", model, "--omega", repr(omega), "--count", str(count),
             "--plane", plane, "--rtol", repr(rtol), "--json"]
     if scene_file:
@@ -211,6 +211,8 @@ def frequencies_case(group: str, case: str, scene_file, scene: Scene, *, model="
             args += [flag, str(value)]
     if full:
         args.append("--full")
+    if simplified:
+        args.append("--simplified")
     command = "flexsat " + " ".join(a for a in args if a != "--json")
     rc, out, err, _ = cli(args)
     why = crashed(rc, out, err)
@@ -274,6 +276,12 @@ def group_frequencies() -> list[Row]:
                                          omega=5.0, count=count, plane=plane))
     rows.append(frequencies_case("freq-count", "paper count 20 amm", *P, omega=1.0, count=20,
                                  method="amm", rtol=1e-3, plane="out"))
+    rows.append(frequencies_case("freq-count", "paper count 40 --modes 40 --simplified", *P,
+                                 omega=5.0, count=40, modes=40, rtol=1e-5, simplified=True))
+    for plane in ("in", "out"):
+        rows.append(frequencies_case("freq-count", f"paper count 12 --simplified {plane}", *P,
+                                     omega=5.0, count=12, rtol=1e-5, simplified=True,
+                                     plane=plane))
     for m in (2, 3, 5):
         rows.append(frequencies_case("freq-explicit", f"paper --modes {m}", *P, omega=5.0,
                                      count=min(m, 3), modes=m, plane="out"))
@@ -471,7 +479,7 @@ def group_critical() -> list[Row]:
 
 def campbell_case(group, case, scene_file, scene, *, model="foam", plane="in", speeds=(0, 20),
                   points=5, count=3, method=None, modes=None, elements=None, full=False,
-                  rtol=1e-6, per_rev=None) -> list[Row]:
+                  rtol=1e-6, per_rev=None, simplified=False) -> list[Row]:
     csv = TMP / f"campbell-{abs(hash(case))}.csv"
     args = ["campbell", "--model", model, "--plane", plane, "--count", str(count),
             "--speeds", f"{speeds[0]}:{speeds[1]}:{points}", "--rtol", repr(rtol),
@@ -485,6 +493,8 @@ def campbell_case(group, case, scene_file, scene, *, model="foam", plane="in", s
             args += [flag, str(value)]
     if full:
         args.append("--full")
+    if simplified:
+        args.append("--simplified")
     command = "flexsat " + " ".join(a for a in args if not a.startswith(str(TMP)))
     rc, out, err, _ = cli(args)
     why = crashed(rc, out, err)
@@ -514,6 +524,9 @@ def campbell_case(group, case, scene_file, scene, *, model="foam", plane="in", s
             out = max(out, gaps(lam[i], near, sc))
         return out
 
+    # the commands decide on the axial field themselves unless --full/--simplified is given
+    label = re.search(r"model (\S+ \S+ (full|simplified)) \(", out)
+    full = full or bool(label and label.group(2) == "full")
     worst = worst_against(fe_ref(scene, plane, model, omegas, count + 3, full, ne))
     axial = scene.axial_known and plane == "in" and not full
     note = ""
@@ -525,7 +538,7 @@ def campbell_case(group, case, scene_file, scene, *, model="foam", plane="in", s
     if axial and met and worst_tot > rtol:
         rows[0].verdict = "FAIL met (axial left out, not in budget)"
     # per-rev crossings: the printed interpolation bound against the root of ω²(Ω) = k²Ω²
-    for m in re.finditer(r"(\d+)P crossing: mode (\d+) at ([0-9.e+-]+) rad/s.*?"
+    for m in re.finditer(r"(\d+)P crossing: mode (\d+)(?: \(\w+\))? at ([0-9.e+-]+) rad/s.*?"
                          r"interpolation error <= ([0-9.e+-]+) rad/s", out):
         k, mode, at, bound = int(m.group(1)), int(m.group(2)), float(m.group(3)), \
             float(m.group(4))
@@ -581,6 +594,9 @@ def group_campbell() -> list[Row]:
                           points=7)
     rows += campbell_case("campbell", "paper tlam 0:20 amm", *P, model="tlam", method="amm")
     rows += campbell_case("campbell", "paper tlam 0:20 fe", *P, model="tlam")
+    rows += campbell_case("campbell", "paper foam 0:20 --simplified", *P, simplified=True)
+    rows += campbell_case("campbell", "paper foam 0:20 amm --simplified rtol 1e-3", *P,
+                          simplified=True, method="amm", rtol=1e-3)
     rows += campbell_case("campbell", "paper foam --elements 4", *P, elements=4, plane="out")
     rows += campbell_case("campbell", "paper foam --modes 3", *P, modes=3, plane="out")
     rows += campbell_case("campbell", "paper foam --full fe 0:40", *P, full=True,

@@ -62,6 +62,15 @@ def test_campbell_crossings_on_a_coarse_grid_are_within_their_printed_error():
     for c in data.crossings:
         exact = _crossing_root(fem_beam.PAPER_BEAM, "foam", c.order, c.mode, c.omega_rad_s, ne)
         assert abs(c.omega_rad_s - exact) <= c.error_estimate_rad_s
+    # the model's own error moves the crossing by ε × speed_per_relative_error: the mesh's
+    # relative error of ω1 there (against NE = 640) predicts the crossing's shift to 10 %
+    first = data.crossings[0]
+    fine = _crossing_root(fem_beam.PAPER_BEAM, "foam", 1, 1, first.omega_rad_s, 640)
+    coarse_w2, fine_w2 = (fem_beam.frequencies(fem_beam.PAPER_BEAM, fine, "foam", 1, m)
+                          .eigenvalues_rad2_s2[0] for m in (ne, 640))
+    epsilon = np.sqrt(coarse_w2 / fine_w2) - 1.0
+    shift = first.omega_rad_s - fine
+    assert abs(shift - epsilon * first.speed_per_relative_error_rad_s) <= 0.1 * abs(shift)
 
 
 def test_an_explicit_basis_beyond_the_ladder_measures_what_the_axial_field_changes():

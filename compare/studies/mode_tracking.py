@@ -23,10 +23,13 @@ RPM = 2.0 * math.pi / 60.0
 class PerRevCrossing:
     """Where a tracked mode meets the kP excitation line.
 
-    ``omega_rad_s`` is the root of a quadratic in Ω² through three neighbouring grid speeds;
-    ``error_estimate_rad_s`` is its distance to the linear-interpolation root, which
-    overestimates the quadratic root's error (None with only two speeds: then the value is
-    the linear root).
+    ``omega_rad_s`` is root-found on the sweep's model where it can be (see
+    :func:`per_rev_crossings`), ``error_estimate_rad_s`` then the root-finder's bound; else
+    the root of a quadratic in Ω² through three neighbouring grid speeds and its distance to
+    the linear-interpolation root (None with only two speeds: then the value is the linear
+    root). Neither includes the model's own error: a relative error ε of the mode's
+    frequency moves the crossing by ε × ``speed_per_relative_error_rad_s`` (``2(kΩ)² / |d(ω²
+    − k²Ω²)/dΩ|``, None when the crossing was not root-found).
     """
 
     order: int
@@ -34,6 +37,7 @@ class PerRevCrossing:
     omega_rad_s: float
     frequency_hz: float
     error_estimate_rad_s: float | None = None
+    speed_per_relative_error_rad_s: float | None = None
 
     @property
     def speed_rpm(self) -> float:
@@ -106,7 +110,7 @@ _EIGEN_ROUNDOFF = 1e-12
 
 
 def _root_found(solve, sorted_values: np.ndarray, tracked_column: np.ndarray, order: int,
-                speeds: np.ndarray, i: int) -> tuple[float, float] | None:
+                speeds: np.ndarray, i: int) -> tuple[float, float, float | None] | None:
     """The crossing of one tracked mode with kP between speeds i and i + 1, root-found on
     the model itself, and its error; None when the mode is not one sorted branch there.
 
@@ -126,18 +130,20 @@ def _root_found(solve, sorted_values: np.ndarray, tracked_column: np.ndarray, or
         return float(solve(w)[j]) - (order * w) ** 2
 
     g_low, g_high = gap(low), gap(high)
-    if g_low == 0.0:
-        return low, 0.0
-    if g_high == 0.0:
-        return high, 0.0
     if g_low * g_high > 0.0:
         return None
     xtol = _ROOT_XTOL * max(abs(float(speeds.max())), 1.0)
-    root = float(brentq(gap, low, high, xtol=xtol))
-    # the root moves by the ω² round-off over the slope of the gap
-    slope = abs(g_high - g_low) / (high - low)
-    noise = _EIGEN_ROUNDOFF * (order * root) ** 2 / slope if slope > 0 else 0.0
-    return root, 2.0 * xtol + noise
+    root = (low if g_low == 0.0 else high if g_high == 0.0
+            else float(brentq(gap, low, high, xtol=xtol)))
+    # the slope of the gap at the root (central difference inside the bracket) turns an
+    # error of ω² into one of the crossing speed
+    step = 1e-4 * (high - low)
+    a, b = max(low, root - step), min(high, root + step)
+    slope = abs(gap(b) - gap(a)) / (b - a)
+    if slope == 0.0:
+        return root, 2.0 * xtol, None
+    noise = _EIGEN_ROUNDOFF * (order * root) ** 2 / slope
+    return root, 2.0 * xtol + noise, 2.0 * (order * root) ** 2 / slope
 
 
 def _root_of_lowest(solve, a: float, b: float, fallback: float, top: float) -> float:
@@ -210,7 +216,7 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
                 t = g0 / (g0 - g1)
                 linear = square[i] + t * (square[i + 1] - square[i])
                 w_linear = math.sqrt(linear)
-                w, error = w_linear, None
+                w, error, per_relative = w_linear, None, None
                 if points >= 3:
                     first = min(max(i - 1, 0), points - 3)
                     stencil = slice(first, first + 3)
@@ -226,9 +232,9 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
                 refined = (None if solve is None or ranked is None else
                            _root_found(solve, ranked, values[:, mode], order, speeds, i))
                 if refined is not None:
-                    w, error = refined
+                    w, error, per_relative = refined
                 found.append(PerRevCrossing(order, mode + 1, w, order * w / (2 * math.pi),
-                                            error))
+                                            error, per_relative))
     return tuple(sorted(found, key=lambda c: (c.order, c.omega_rad_s)))
 
 
