@@ -115,3 +115,21 @@ def test_campbell_divergence_edge_of_the_full_model_is_the_critical_speed():
     critical = fem_beam.critical_speed(beam, "foam", 24, full=True)
     assert abs(start - critical) <= 1e-8 * critical
     assert end == 60.0
+
+
+def test_fe_plant_with_many_modes_caps_its_default_mesh_instead_of_refusing():
+    # linearize --method fe --modes 20 (no --elements) was refused, exit 2, with "elements
+    # must be an integer in [1, 400] ..., got 448": a mesh the user never gave. The default
+    # mesh is capped at the dense solve's 400 and estimated. Truth: assumed modes, n = 120,
+    # free hub (amm.frequencies; the paper's beam converges fast without a tip mass).
+    import fem_beam
+    from compare.plant.plant import linearize_fe
+
+    plant = linearize_fe(fem_beam.PAPER_BEAM, SAT.hub_inertia, 5.0, "foam", modes=20)
+    assert plant.elements == 400 and "capped" in plant.accuracy
+    reference = amm.frequencies(SAT, 5.0, "foam", 120, hub="free").eigenvalues_rad2_s2[:20]
+    true = np.array(relative_errors(plant.elastic_eigenvalues_rad2_s2, reference))
+    estimate = np.array(plant.eigenvalue_errors)
+    resolved = true > 1e-10
+    assert np.all(estimate[resolved] >= 0.1 * true[resolved])
+    assert np.all(estimate[resolved] <= 10.0 * true[resolved])

@@ -470,7 +470,8 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
         Elastic modes kept, >= 1.
     elements : int, optional
         Mesh size, 1 … 400; default the mesh ``fem_beam`` converges to 1e-6 for ``modes``
-        modes at Ω0 (hub prescribed), at least 16.
+        modes at Ω0 (hub prescribed), at least 16 and at most 400 (then said in
+        ``accuracy``; the estimates are that mesh's).
     full : bool
         Reserved for the extensible FE model; only False is available today.
 
@@ -493,9 +494,17 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
         raise ValueError(f"modes must be an integer >= 1, got {modes!r}")
     names = check_outputs(outputs, full)
+    capped = ""
     if elements is None:
-        elements = max(16, fem_beam.choose_elements(beam, model, omega, int(modes), 1e-6)
-                       .elements)
+        wanted = max(16, fem_beam.choose_elements(beam, model, omega, int(modes), 1e-6)
+                     .elements)
+        # many modes want a finer mesh than the dense solve takes: the largest it takes
+        # answers, estimated (refusing named an --elements the user never gave)
+        if wanted > _MAX_DENSE_ELEMENTS:
+            capped = (f"; the mesh rule asks NE = {wanted} for 1e-6 on {modes} modes, "
+                      f"beyond the dense free-hub solve's {_MAX_DENSE_ELEMENTS}: capped there "
+                      "(the estimate is this mesh's)")
+        elements = min(wanted, _MAX_DENSE_ELEMENTS)
     if isinstance(elements, bool) or not isinstance(elements, (int, np.integer)) or \
             not 1 <= elements <= _MAX_DENSE_ELEMENTS:
         raise ValueError(f"elements must be an integer in [1, {_MAX_DENSE_ELEMENTS}] for the "
@@ -530,7 +539,7 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                   errors=errors,
                   accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, Richardson against "
                             f"NE = {meshes[0]} and {meshes[1]}, eigenvalues ~h^p with p "
-                            f"observed in [2, 4]): {_worst(errors)}; modal "
+                            f"observed in [2, 4]): {_worst(errors)}{capped}; modal "
                             f"truncation to {modes} elastic modes: the response above the "
                             "highest kept frequency is missing; axial field left out, not "
                             "measured on this route (--method amm measures it)"))
