@@ -133,3 +133,21 @@ def test_fe_plant_with_many_modes_caps_its_default_mesh_instead_of_refusing():
     resolved = true > 1e-10
     assert np.all(estimate[resolved] >= 0.1 * true[resolved])
     assert np.all(estimate[resolved] <= 10.0 * true[resolved])
+
+
+def test_a_simplified_answer_says_when_the_full_model_diverges():
+    # Slenderness 20 at γ = 50 (ρA = EI = L = 1) is past the first axial natural frequency
+    # (10π rad/s): the full model diverges, the simplified one is stable. The measured
+    # effect said the full model's modes "include axial ones ... the lowest at 9.09 Hz",
+    # naming a frequency, not the divergence. Truth: the full mesh model, which diverges.
+    import fem_beam
+    from compare.scenes.beam_scene import Scene, fe_beam
+    from compare.selection.spectral import select_spectrum
+
+    scene = Scene(length=1.0, area=1.0, second_moment=1.0 / 400.0, density=1.0,
+                  youngs_modulus=400.0, hub_radius=0.0)
+    truth = fem_beam.frequencies(fe_beam(scene, "in"), 50.0, "foam", 4, 64, full=True)
+    assert not truth.stable[0]
+    answer = select_spectrum(scene, "in", "prescribed", "foam", [50.0], 4, 1e-3, full=False)
+    axial = [o for o in answer.model.left_out if o.what.startswith("axial")][0]
+    assert "diverges" in axial.justification and not answer.met

@@ -497,6 +497,17 @@ def _axial_detail(simplified, full_all, speeds, count: int, effect: float) -> st
     the nearest unused full one (√|ω²|): full modes left over are modes the simplified model
     lacks, and the matched pairs give the shift of the others.
     """
+    # a full model that diverges where the simplified one is stable makes the answer wrong in
+    # kind: said first, with the growth rate (slenderness 20 at γ = 50 is past the first
+    # axial natural frequency, and the words named a "frequency" of the divergent mode)
+    for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
+        lowest = np.asarray(every, float)[:count]
+        if np.min(lowest) < 0.0 and np.min(np.asarray(lows, float)) >= 0.0:
+            rate = math.sqrt(-float(np.min(lowest)))
+            # the measuring model may be coarse: the rate to two digits only
+            return (f"the full model diverges at {omega:g} rad/s (growth rate about "
+                    f"{rate:.2g} 1/s) where the simplified one is stable: the simplified "
+                    f"answer is wrong in kind (difference {effect:.1e})")
     extra, moved = [], 0.0
     for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
         roots = np.sqrt(np.abs(np.asarray(every, float)))
