@@ -151,3 +151,22 @@ def test_a_simplified_answer_says_when_the_full_model_diverges():
     answer = select_spectrum(scene, "in", "prescribed", "foam", [50.0], 4, 1e-3, full=False)
     axial = [o for o in answer.model.left_out if o.what.startswith("axial")][0]
     assert "diverges" in axial.justification and not answer.met
+
+
+def test_an_interpolated_crossing_is_bounded_by_its_grid_interval():
+    # Without the model to root-find on, the crossing is interpolated; its bound was the
+    # parabola's distance to the line's root, which can vanish while the root is 0.13 rad/s
+    # off. Truth: the synthetic ω² = 4 + 0.5 Ω² + 0.02 Ω⁴ − 0.001 Ω⁶ against 1P (ω = Ω),
+    # root-found (brentq).
+    import scipy.optimize as so
+
+    from compare.studies.mode_tracking import per_rev_crossings
+
+    def omega2(w):
+        return 4 + 0.5 * w**2 + 0.02 * w**4 - 0.001 * w**6
+
+    speeds = np.linspace(0.0, 10.0, 6)
+    (c,) = per_rev_crossings(speeds, omega2(speeds)[:, None], (1,))
+    exact = so.brentq(lambda w: omega2(w) - w**2, 2.0, 4.0, xtol=1e-14)
+    assert abs(c.omega_rad_s - exact) > 0.1  # interpolated, not root-found
+    assert abs(c.omega_rad_s - exact) <= c.error_estimate_rad_s

@@ -25,11 +25,11 @@ class PerRevCrossing:
 
     ``omega_rad_s`` is root-found on the sweep's model where it can be (see
     :func:`per_rev_crossings`), ``error_estimate_rad_s`` then the root-finder's bound; else
-    the root of a quadratic in Ω² through three neighbouring grid speeds and its distance to
-    the linear-interpolation root (None with only two speeds: then the value is the linear
-    root). Neither includes the model's own error: a relative error ε of the mode's
-    frequency moves the crossing by ε × ``speed_per_relative_error_rad_s`` (``2(kΩ)² / |d(ω²
-    − k²Ω²)/dΩ|``, None when the crossing was not root-found).
+    the root of a quadratic in Ω² through three neighbouring grid speeds (the linear root
+    with only two), bounded by the grid interval that brackets it. Neither includes the
+    model's own error: a relative error ε of the mode's frequency moves the crossing by
+    ε × ``speed_per_relative_error_rad_s`` (``2(kΩ)² / |d(ω² − k²Ω²)/dΩ|``, None when the
+    crossing was not root-found).
     """
 
     order: int
@@ -182,11 +182,11 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
         ``solve(Ω)`` → the sorted ω² (rad²/s²) of the sweep's own model at one speed, at
         least as many as ``sorted_values`` has columns. Given, each crossing is root-found on
         the model (error: the root-finder's bracket and the eigen-solver's round-off);
-        without it, interpolated by a parabola in Ω² through three grid speeds, whose
-        distance to the linear root is the error estimate. That estimate read 0.07–0.44 of
-        the true error on five- and six-point sweeps (paper's beam 0–20 rad/s, a tip mass of
-        twice the beam's at γ 0–50): ω² is not close enough to linear in Ω² over such
-        intervals.
+        without it (or where the tracked mode changes sorted branch in the interval),
+        interpolated by a parabola in Ω² through three grid speeds and bounded by the grid
+        interval: the parabola's distance to the linear root, once the estimate, read
+        0.07–0.44 of the true error on five- and six-point sweeps (paper's beam 0–20 rad/s, a
+        tip mass of twice the beam's at γ 0–50).
     sorted_values : ndarray, optional
         The sweep's sorted ω², shape (P, K), with ``solve``: which sorted branch a tracked
         mode is at each speed.
@@ -233,6 +233,10 @@ def per_rev_crossings(omegas: np.ndarray, tracked: np.ndarray, orders: tuple[int
                            _root_found(solve, ranked, values[:, mode], order, speeds, i))
                 if refined is not None:
                     w, error, per_relative = refined
+                else:
+                    # the grid brackets the root: the only bound that holds (the distance
+                    # between the parabola's and the line's roots read 0.07 of the error)
+                    error = max(w - speeds[i], speeds[i + 1] - w, 0.0)
                 found.append(PerRevCrossing(order, mode + 1, w, order * w / (2 * math.pi),
                                             error, per_relative))
     return tuple(sorted(found, key=lambda c: (c.order, c.omega_rad_s)))
