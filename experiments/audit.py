@@ -145,9 +145,13 @@ def free_ref(scene: Scene, plane: str, model: str, speeds, count: int, full: boo
     (Assumed modes converge as n⁻³ with a tip mass: n = 120 is still 3e-7 off there.)"""
     from compare.plant.plant import linearize_fe
 
-    if full or scene.sections is not None or scene.tip_rotary_inertia or scene.tip_offset:
-        # the FE plant takes uniform beams with a point tip mass only
-        return amm_ref(scene, plane, model, speeds, count, full), "amm-ref n=120 free hub"
+    if full or scene.sections is not None or scene.tip_rotary_inertia or scene.tip_offset \
+            or count > 10:
+        # the FE plant takes uniform beams with a point tip mass only, and 400 elements do
+        # not resolve many modes (mode 56 of the paper's beam: 4e-7 off)
+        n = max(120, 4 * count)
+        return (amm_ref(scene, plane, model, speeds, count, full, n=n),
+                f"amm-ref n={n} free hub")
     beam = fe_beam(scene, plane)
     out = []
     for w in speeds:
@@ -641,9 +645,9 @@ def linearize_case(group, case, scene_file, scene, *, method="amm", model="foam"
     ref = ref[0]
     if full:
         # the full model interleaves axial and bending modes: each mode against the nearest
-        roots = np.sqrt(np.abs(amm_ref(scene, plane, model, [omega], 240, True)[0]))
-        ref = np.array([roots[np.argmin(np.abs(roots - math.sqrt(abs(v))))] ** 2
-                        for v in lam])
+        every = amm_ref(scene, plane, model, [omega], 240, True)[0]
+        roots = np.sqrt(np.abs(every))
+        ref = np.array([every[np.argmin(np.abs(roots - math.sqrt(abs(v))))] for v in lam])
     # the plant's own measure: |√|a| − √|b|| / √|b| mode by mode, 1 where stability differs
     per_mode = [1.0 if np.sign(lam[k]) != np.sign(ref[k]) else
                 abs(math.sqrt(abs(lam[k])) - math.sqrt(abs(ref[k]))) / math.sqrt(abs(ref[k]))
@@ -674,6 +678,15 @@ def group_linearize() -> list[Row]:
                                elements=2, modes=3, omega=5.0))
     rows.append(linearize_case("linearize", "paper amm --full Ω=10", *P, full=True,
                                omega=10.0, modes=4))
+    for kw in (dict(modes=1, omega=1.0), dict(modes=1, omega=1.0, full=True),
+               dict(modes=60, omega=5.0), dict(modes=5, omega=5.0, full=True, plane="out"),
+               dict(modes=3, model="tlam", omega=15.0, full=True)):
+        rows.append(linearize_case("linearize", "paper amm " + " ".join(
+            f"{k}={v}" for k, v in kw.items()), *P, **kw))
+    rows.append(linearize_case("linearize", "paper fe --modes 20 (default mesh)", *P,
+                               method="fe", modes=20, omega=5.0))
+    rows.append(linearize_case("linearize", "paper fe --elements 1", *P, method="fe",
+                               modes=1, omega=0.0, elements=1))
     path, scene = write_scene("lin-tip2", tip=2.0, inertia=10.0)
     for method in ("amm", "fe"):
         rows.append(linearize_case("linearize", f"tip2 {method} γ=10", path, scene,
