@@ -181,3 +181,12 @@ def test_full_on_a_scene_without_axial_stiffness_is_refused_up_front(argv, capsy
     err = capsys.readouterr().err
     assert "--full needs the beam's axial stiffness" in err and err.count("\n") == 1
     assert not (tmp_path / "s").exists()
+
+
+def test_version_is_printed_on_stdout(capsys):
+    from importlib import metadata
+
+    with pytest.raises(SystemExit) as stop:
+        main(["--version"])
+    assert stop.value.code == 0
+    assert capsys.readouterr().out == f"flexsat {metadata.version('flexsat')}\n"

@@ -9,6 +9,7 @@ unless ``FLEXSAT_DEBUG=1`` asks for one.
 
 from __future__ import annotations
 
+import argparse
 import contextlib
 import os
 import signal
@@ -39,9 +40,29 @@ class _Terminated(BaseException):
     """SIGTERM turned into an exception, so ``finally`` blocks remove temporary files."""
 
 
+class _Version(argparse.Action):
+    """``--version``: the installed distribution's version, looked up only when asked (the
+    metadata import is not paid by every command)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS,
+                 help="print flexsat's version and exit"):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, help=help)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        from importlib import metadata
+
+        try:
+            version = metadata.version("flexsat")
+        except metadata.PackageNotFoundError:  # run from a source tree, not installed
+            version = "unknown (not installed)"
+        sys.stdout.write(f"flexsat {version}\n")
+        parser.exit()
+
+
 def build_parser() -> Parser:
     """The argument parser of ``flexsat``."""
     parser = Parser(prog="flexsat", description="Dynamic stiffening of rotating flexible beams.")
+    parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
     for module in (spectral, maneuvers, studies, plant, sweep, run):
         module.register(sub)
