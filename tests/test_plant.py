@@ -384,3 +384,23 @@ def test_a_simplified_plant_says_what_the_axial_field_would_change(omega, model)
     assert f"axial field left out: with it (--full) these modes move by up to " \
            f"{expected:.1e}" in plant.accuracy
     assert linearize_amm(SAT, omega, model, modes=5, full=True).axial_field_effect is None
+
+
+@pytest.mark.parametrize(("omega", "modes"), [(1.0, 10), (5.0, 20)])
+def test_the_full_plant_poles_agree_with_an_independent_fe_free_hub_model(omega, modes):
+    # the second route for the full plant: the FE beam with its axial field and the hub freed
+    # (tests/full_plant_reference.py, assembled apart from compare.plant). Allowed: twice the
+    # plant's own estimate plus the FE gap from NE = 40 to 80 (an over-estimate of the finer
+    # mesh's error, which converges like h⁴). The simplified plant misses by 1.8e-6 at 1 rad/s
+    # and 4.7e-5 at 5 rad/s, above these bounds (2e-7, 3.4e-6): a full plant without its
+    # hub–axial coupling or its stretch would fail here.
+    from full_plant_reference import full_free_hub_poles
+
+    coarse, fine = (full_free_hub_poles(BEAM, SAT.hub_inertia, omega, "foam", ne)[:3]
+                    for ne in (40, 80))
+    plant = linearize_amm(SAT, omega, "foam", modes=modes, full=True)
+    got = _positive_frequencies(plant)[:3]
+    allowed = 2.0 * max(plant.eigenvalue_errors[:3]) + np.abs(fine - coarse) / fine
+    assert np.all(np.abs(got - fine) / fine <= allowed)
+    simplified = _positive_frequencies(linearize_amm(SAT, omega, "foam", modes=modes))[:3]
+    assert np.abs(simplified[0] - fine[0]) / fine[0] > allowed[0]
