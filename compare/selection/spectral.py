@@ -442,13 +442,25 @@ def _axial_effect(solves: _FeSolves, hub: str, speeds, chosen) -> tuple[float | 
 
     Measured with assumed modes on the chosen basis size (at least 8 modes so the rod basis
     resolves the low axial modes), full against simplified; for a sweep at its end speeds. More
-    modes than :data:`MAX_MODES` are measured on the chosen mesh instead.
+    modes than :data:`MAX_MODES` are measured on the chosen explicit basis (which holds them)
+    or on the chosen mesh.
     """
     scene, plane, model, count = solves.scene, solves.plane, solves.model, solves.count
     # the Coriolis coupling grows with the spin: a sweep is measured at its end speeds
     ends = [0, len(speeds) - 1] if len(speeds) > 2 else list(range(len(speeds)))
     speeds = tuple(speeds[i] for i in ends)
-    if count > MAX_MODES:
+    if count > MAX_MODES and chosen[0] == "amm":
+        # an explicit basis larger than the ladder's: measured on it, which holds the modes
+        # (left unmeasured, a 40-mode answer in plane was "met" at 1e-5 while the axial field
+        # moved its modes by 0.29)
+        try:
+            _, simplified, _ = amm_spectrum(scene, plane, hub, model, speeds, count,
+                                            chosen[1], False)
+            results, full, _ = amm_spectrum(scene, plane, hub, model, speeds, count,
+                                            chosen[1], True)
+        except ValueError:
+            return None, ""
+    elif count > MAX_MODES:
         # more modes than an assumed-mode basis here holds: on the chosen mesh (prescribed
         # hub), which has them all
         if chosen[0] != "fe" or hub != "prescribed" or not fe_supports_full():
@@ -485,6 +497,17 @@ def _axial_detail(simplified, full_all, speeds, count: int, effect: float) -> st
     the nearest unused full one (√|ω²|): full modes left over are modes the simplified model
     lacks, and the matched pairs give the shift of the others.
     """
+    # a full model that diverges where the simplified one is stable makes the answer wrong in
+    # kind: said first, with the growth rate (slenderness 20 at γ = 50 is past the first
+    # axial natural frequency, and the words named a "frequency" of the divergent mode)
+    for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
+        lowest = np.asarray(every, float)[:count]
+        if np.min(lowest) < 0.0 and np.min(np.asarray(lows, float)) >= 0.0:
+            rate = math.sqrt(-float(np.min(lowest)))
+            # the measuring model may be coarse: the rate to two digits only
+            return (f"the full model diverges at {omega:g} rad/s (growth rate about "
+                    f"{rate:.2g} 1/s) where the simplified one is stable: the simplified "
+                    f"answer is wrong in kind (difference {effect:.1e})")
     extra, moved = [], 0.0
     for omega, lows, every in zip(speeds, simplified, full_all, strict=True):
         roots = np.sqrt(np.abs(np.asarray(every, float)))
