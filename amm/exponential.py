@@ -19,8 +19,9 @@ stiff order four (SIAM J. Numer. Anal. 43, 2005; Acta Numerica 19, 2010, §2.3),
 difference between the fourth-order result and the three-node exponential quadrature that
 uses ``N`` at the new point (evaluated anyway: it is the next step's first stage), an
 estimate of order h⁴ measured in the physical coordinates with the same norm as the DOP853
-path. Samples between steps come from the same quadrature with the φ-functions of the partial
-step (third order), which reproduces the step's result at its end.
+path (in the full model, the estimate times h/h_ref: :attr:`ModalSplit.per_step`). Samples
+between steps come from the same quadrature with the φ-functions of the partial step (third
+order), which reproduces the step's result at its end.
 
 ``N`` is evaluated with :func:`amm.kernels.rhs`, the compiled right-hand side of the DOP853
 path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerations back.
@@ -28,6 +29,7 @@ path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerat
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from dataclasses import dataclass
@@ -75,7 +77,24 @@ coupling at ω_a, and with ω_a h > 1 the step's quadrature aliases it; neither 
 sees that. Measured on the τ0 = 300 N·m and 50 N·m slews and the 2 rad/s spin-up, 0–40 s, at
 13 tolerances from 1e-6 to 1e-10 (tip error against DOP853 at rtol 1e-11, divided by rtol):
 undamped 0.1–744, ζ = 0.01: 0.1–4.2 (both without :data:`AXIAL_STEP_LIMIT`), ζ = 0.1 with it:
-0.0–6.1."""
+0.0–6.1 (the estimate held to the tolerance; with :attr:`ModalSplit.per_step`, at 9 tolerances
+from 1e-6 to 1e-10: 0.0–5.5)."""
+PER_STEP_REFERENCE = 2.5 * np.pi
+"""ω_a h_ref of the full model's error control (:attr:`ModalSplit.per_step`): the quantity held
+to the tolerance is the estimate times h/h_ref, h_ref = this / ω_a (9.8 ms on the paper's beam,
+a quarter of :data:`AXIAL_STEP_LIMIT`). Both estimates are O(h⁴), the local error of the
+accepted result O(h⁵); against it they read 7–11× too much at h < 8 ms, 1.3–1.9× above 16 ms,
+so held to the tolerance themselves they spent on the torque pulse the steps that the coast,
+whose errors add up in the tip, lacked. h_ref only sets what rtol means (any h_ref gives the
+same work-precision curve): with this one the tip error on the τ0 = 300 N·m slew is 0.6–1.9
+rtol × 1 m from rtol 1e-7 to 3e-10, with 1.2–1.35× fewer steps at equal tip error
+(docs/theory/exponential-integrator.md §Limits)."""
+PER_STEP_FLOOR = 0.1
+"""h/h_ref is taken no lower than this: the scaled estimate is never looser than the over-read
+measured at short steps (~10×). Without it a step collapsing at a singularity of the model
+(a 2e4 N·m slew, the tip at 18 m) was accepted through it, h/h_ref → 0 loosening the estimate
+without bound, and the run reported as diverged; on the slews and spin-ups measured it changes
+no step down to rtol 3e-10 (at 1e-10: 12 425 steps on the slew instead of 12 421)."""
 _FACTORIAL = np.array([1.0, 1.0, 2.0, 6.0, 24.0, 120.0])
 _SERIES_TERMS = 8
 # c_m = (1/m!) Σ_p Π_{i<=p} x/((2i + m − 1)(2i + m)): the ratio of term p to term p − 1
@@ -110,6 +129,11 @@ class ModalSplit:
     lean : bool
         N is evaluated directly in modal coordinates (simplified model, ``spin`` given)
         instead of through :func:`amm.kernels.rhs`.
+    per_step : bool
+        The step is controlled with the error estimate times h/h_ref, an O(h⁵) quantity like
+        the step's local error, h_ref = :data:`PER_STEP_REFERENCE` / ω_a with ω_a the lowest
+        damped mode (the full model; without a damped mode it has no effect). Otherwise the
+        estimate itself, O(h⁴), is held to the tolerance.
     """
 
     mu: np.ndarray
@@ -122,6 +146,7 @@ class ModalSplit:
     hub_row: np.ndarray | None = None
     hub_load: np.ndarray | None = None
     damping: np.ndarray | None = None
+    per_step: bool = False
 
     @property
     def lean(self) -> bool:
@@ -138,7 +163,8 @@ class ModalSplit:
 
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
-                given(self.damping, m), np.array([int(self.lean)], dtype=np.int64), np.ones(1))
+                given(self.damping, m),
+                np.array([int(self.lean), int(self.per_step)], dtype=np.int64), np.ones(1))
 
 
 def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
@@ -482,11 +508,19 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
      lean_flag, memory) = split
     ints, reals, ops, vecs = system
     lean = lean_flag[0] != 0
+    # per step (the full model): the error is the estimate times h/h_ref, of order 5
+    per_step = lean_flag.size > 1 and lean_flag[1] != 0
     m = mu.size
     n = y0.size
     omega = np.zeros((1, m))[0]
+    lowest_damped = math.inf
     for k in range(m):
         omega[k] = math.sqrt(mu[k])
+        if damping[k] > 0.0 and omega[k] > 0.0:
+            lowest_damped = min(lowest_damped, omega[k])
+    per_step = per_step and lowest_damped < math.inf
+    reference_step = PER_STEP_REFERENCE / lowest_damped if per_step else 1.0
+    order = 5.0 if per_step else 4.0
     work = np.zeros((WORK_ROWS, ints[5]))
     physical = np.zeros((1, n))
     derivative = np.zeros((1, n))
@@ -634,6 +668,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             embedded_norm += (error_physical[0, i] / sc) ** 2
             defect_norm += (error_time_physical[i] / sc) ** 2
         error = math.sqrt(max(embedded_norm, defect_norm) / n)
+        if per_step:
+            # both estimates are O(h⁴), the step's local error O(h⁵): measured on the full
+            # model they over-read it most at short steps (7–11× below 8 ms), which took the
+            # steps the coast needed (docs/theory/exponential-integrator.md §Limits)
+            error *= max(h / reference_step, PER_STEP_FLOOR)
         if not finite:
             status = STATUS_NONFINITE
             break
@@ -642,7 +681,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         if fixed_step > 0.0:
             error = 0.5
         if error >= 1.0:
-            h *= max(0.2, 0.9 * error ** (-0.25))
+            h *= max(0.2, 0.9 * error ** (-1.0 / order))
             rejected += 1
             previous_rejected = True
             continue
@@ -686,7 +725,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         # PI control (Gustafsson): the estimate is noisy from step to step; the previous
         # step's error damps the reaction (measured: a quarter of the steps rejected without)
         factor = 5.0 if error == 0.0 else min(
-            5.0, 0.9 * error ** (-0.7 / 4.0) * previous_error ** (0.4 / 4.0))
+            5.0, 0.9 * error ** (-0.7 / order) * previous_error ** (0.4 / order))
         previous_error = max(error, 1e-4)
         if previous_rejected:
             factor = min(1.0, factor)
@@ -764,7 +803,7 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     split = modal_split(mass, stiffness, positions, velocities, tip,
                         np.arange(hub, hub + n1) if full else None, AXIAL_DAMPING_RATIO)
     if full:
-        return split
+        return dataclasses.replace(split, per_step=True)
     psi_q = split.psi[block]
     spin = psi_q.T @ (m.M2_spin - foam * m.D) @ psi_q
     hub_row = split.psi[0] if free else None
