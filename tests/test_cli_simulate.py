@@ -41,10 +41,21 @@ def test_the_printed_runs_integrator_error_is_in_the_budget(capsys, extra, low, 
 def test_a_text_answer_that_misses_its_tolerance_says_why(capsys):
     # the simplified model is 5e-5 m from the full one on this slew, above the 1e-6 m default:
     # the text output names the largest part of the budget and what to change
-    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20"]) == 0
+    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20",
+                 "--simplified"]) == 0
     last = capsys.readouterr().out.strip().splitlines()[-1]
     assert last.startswith("NOT MET: total estimated error") and "axial_field" in last
-    assert "--full" in last
+    assert "drop --simplified" in last
+
+
+def test_the_axial_field_is_built_when_it_matters(capsys):
+    # the same slew without --simplified: the measured 5e-5 m exceeds the tolerance, so the
+    # full model is flown and the answer meets 1e-6 m
+    assert main(["simulate", "torque", "--model", "foam", "--t-end", "20"]) == 0
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert ", full model (" in lines[0]
+    assert any(line.startswith("axial field included: it changes the tip by") for line in lines)
+    assert ["met", "True"] in [line.split() for line in lines]
 
 
 def test_an_unmeasurable_integrator_share_is_said(capsys):
@@ -121,7 +132,7 @@ def test_run_that_uses_up_its_budget_exits_1_without_output(tmp_path, capsys):
     # 1000 (the modes are fixed: the selector's choice for 1e-6 m would be refused up front)
     path = tmp_path / "t.csv"
     assert main(["simulate", "torque", "--model", "foam", "--modes", "5", "--max-steps",
-                 "1000", "--csv", str(path)]) == 1
+                 "1000", "--simplified", "--csv", str(path)]) == 1
     err = capsys.readouterr().err
     assert "step budget of 1000 steps exhausted" in err and err.count("\n") == 1
     assert not path.exists()
@@ -164,3 +175,16 @@ def test_a_scene_without_hub_inertia_spins_up_but_refuses_a_torque_slew(capsys):
     err = capsys.readouterr().err
     assert "the torque slew turns a free hub, whose [hub] inertia the scene does not give" \
         in err and err.count("\n") == 1
+
+
+def test_not_met_advice_for_the_axial_field_names_what_left_it_out():
+    # --simplified left it out: drop it; --integrator residual (simplified only) left it out:
+    # the advice must not name an option the user never gave
+    from compare.cli.maneuvers import _not_met
+
+    summary = {"error_budget": {"discretization": 1e-7, "axial_field": 4e-5},
+               "total_estimated_error": 4.01e-5, "tolerance": 1e-6, "error_units": "m"}
+    assert _not_met(summary).endswith("(the simplified model leaves out the axial field: "
+                                      "drop --simplified)")
+    residual = _not_met(summary, residual=True)
+    assert "--simplified" not in residual and "--integrator auto" in residual
