@@ -55,12 +55,13 @@ def test_only_the_full_model_is_controlled_per_step():
     assert not exponential.rest_split(matrices, False, True, tip2).per_step
 
 
-def test_fewer_steps_and_less_tip_error_than_the_estimate_held_per_step(monkeypatch):
-    # the two estimates are O(h⁴) and, held to rtol per step, over-read the short steps of
+def test_fewer_steps_and_less_tip_error_than_the_estimate_itself(monkeypatch):
+    # the two estimates are O(h⁴) and, held to rtol themselves, over-read the short steps of
     # the pulse most (true local error against DOP853 from the same state: ~0.1 of the
     # estimate at h < 8 ms, 0.5–0.8 at 16–32 ms): the coast, whose errors accumulate into
-    # the tip, got too few of the steps. Measured at rtol 1e-9: 7 522 steps and 1.6e-9 m per
-    # step, against 8 425 steps and 2.8e-9 m with the estimate held per step
+    # the tip, got too few of the steps. Measured at rtol 1e-9: 7 522 steps and a tip error
+    # of 1.6e-9 m with the estimate times h/h_ref, against 8 425 steps and 2.8e-9 m with the
+    # estimate itself held to rtol (ratios 0.89 and 0.59)
     old = _fly(monkeypatch, 1e-9, per_step=False)
     new = _fly(monkeypatch, 1e-9)
     assert new.steps < 0.95 * old.steps
