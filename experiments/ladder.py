@@ -101,12 +101,12 @@ def coast_factor(k):
     return scale
 
 
-def per_step(h0, defect=False, floor=0.0):
+def per_step(h0, defect=False, floor=0.0, embedded=1.0):
     """The estimates times max(h/h0, floor): an O(h⁵) quantity like the true local error
-    (above h = floor × h0)."""
+    (above h = floor × h0); ``embedded`` weighs the embedded estimate."""
     def est(method, t, y, h, ynew, e1, e2):
         f = max(h / h0, floor)
-        return (e2 * f,) if defect else (e1 * f, e2 * f)
+        return (e2 * f,) if defect else (embedded * e1 * f, e2 * f)
     return est
 
 
@@ -133,6 +133,8 @@ VARIANTS = {
     "defect_perstep_cap": dict(estimate=per_step(E.CAP, defect=True)),
     "perstep_10ms_o5_floor0.1": dict(estimate=per_step(0.01, floor=0.1), order=5),
     "perstep_10ms_o5_floor1": dict(estimate=per_step(0.01, floor=1.0), order=5),
+    "perstep_10ms_o5_mixed0.3": dict(estimate=per_step(0.01, embedded=0.3), order=5),
+    "perstep_10ms_o5_defect": dict(estimate=per_step(0.01, defect=True), order=5),
 }
 
 
