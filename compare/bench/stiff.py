@@ -16,15 +16,17 @@ from compare.studies.integrators import Family, StiffRun, fly_families, target_r
 __all__ = ["FAMILIES", "stiff_markdown"]
 
 
+# every family compared at equal tip error on the same ladder, half-decades included: the
+# cheapest run meeting a level should not depend on which family's ladder happens to have a
+# rung just under it
+_LADDER = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10)
+
 FAMILIES = (
-    Family("DOP853, simplified n = 5", 5, False, "compiled", (1e-6, 1e-7, 1e-8, 1e-9, 1e-10)),
-    Family("exponential, simplified n = 5", 5, False, "exponential",
-           (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11)),
-    Family("exponential, simplified n = 40", 40, False, "exponential",
-           (1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11)),
+    Family("DOP853, simplified n = 5", 5, False, "compiled", _LADDER),
+    Family("exponential, simplified n = 5", 5, False, "exponential", _LADDER + (1e-11,)),
+    Family("exponential, simplified n = 40", 40, False, "exponential", _LADDER + (1e-11,)),
     Family("DOP853, simplified n = 40", 40, False, "compiled", (1e-8,)),
-    Family("exponential, full n = 5", 5, True, "exponential",
-           (1e-6, 1e-7, 1e-8, 1e-9, 1e-10)),
+    Family("exponential, full n = 5", 5, True, "exponential", _LADDER),
     Family("DOP853, full n = 5", 5, True, "compiled", (1e-8,)),
     Family("residual DOP853 (modes above 1000 rad/s quasi-static), simplified n = 40", 40,
            False, "residual", (1e-8,), (("residual_cutoff_rad_s", 1000.0),)),
