@@ -105,7 +105,12 @@ def test_campbell_cli_both_routes(tmp_path, capsys):
                  "--dimensionless"]) == 0
     out = capsys.readouterr().out
     assert "unstable: divergence (TLAM) for 1.88326" in out
-    assert "1P crossing: mode 1 at 1.33167 rad/s" in out  # ω0/√2 for TLAM
+    # ω1(0)/√2 for the simplified TLAM (its ω² = ω1² − Ω²), printed to the root-finder's 4e-9
+    crossing = next(line for line in out.splitlines() if line.startswith("1P crossing: mode 1"))
+    speed = float(crossing.split(" at ")[1].split()[0])
+    rest = amm.frequencies(amm.PAPER_SATELLITE, 0.0, "natural", modes=5)
+    assert speed == pytest.approx(rest.circular_frequencies_rad_s[0] / np.sqrt(2), abs=1e-8)
+    assert "root-find error <= " in crossing and "model error <= " in crossing
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert main(["campbell", "--speeds", "0,100,200", "--unit", "rpm", "--count", "2"]) == 0
     assert "3 speeds on [0, 20.944] rad/s" in capsys.readouterr().out

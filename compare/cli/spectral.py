@@ -257,12 +257,12 @@ def _campbell(args: argparse.Namespace) -> str:
                      f"and {data.omega_rad_s[step + 1]:.6g} rad/s ({data.labels[mode]}, MAC "
                      f"{data.neighbour_mac[step, mode]:.3f}): refine the speeds there")
     for start, end in data.unstable_ranges_rad_s:
-        lines.append(f"unstable: {data.divergence_label} for {start:.6g} to {end:.6g} rad/s")
+        lines.append(f"unstable: {data.divergence_label} for {start:.10g} to {end:.10g} rad/s")
+    model_error = chosen[args.method].total_error
     for c in data.crossings:
-        error = ("" if c.error_estimate_rad_s is None
-                 else f"; interpolation error <= {c.error_estimate_rad_s:.1e} rad/s")
-        lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.6g} "
-                     f"rad/s ({c.speed_rpm:.6g} rpm), {c.frequency_hz:.6g} Hz{error}")
+        lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.10g} "
+                     f"rad/s ({c.speed_rpm:.10g} rpm), {c.frequency_hz:.10g} Hz"
+                     + _crossing_error(c, model_error))
     if orders and not data.crossings:
         lines.append("no per-rev crossing in the speed range")
     for other in others:
@@ -274,6 +274,20 @@ def _campbell(args: argparse.Namespace) -> str:
         lines.append(",".join(header))
         lines += [",".join("" if v is None else f"{v:.10g}" for v in row) for row in rows]
     return "\n".join(lines)
+
+
+def _crossing_error(crossing, model_error: float | None) -> str:
+    """How far a printed crossing may be off: the root-finder's (or the grid's) bound, and
+    what the model's estimated relative error of the frequencies moves it by."""
+    if crossing.speed_per_relative_error_rad_s is None:
+        bound = crossing.error_estimate_rad_s
+        return "" if bound is None else (f"; interpolated between grid speeds, error <= "
+                                         f"{bound:.1e} rad/s")
+    text = f"; root-find error <= {crossing.error_estimate_rad_s:.1e} rad/s"
+    if model_error is not None:
+        text += (f", model error <= {model_error * crossing.speed_per_relative_error_rad_s:.1e}"
+                 " rad/s")
+    return text
 
 
 def _modes(args: argparse.Namespace) -> str:

@@ -46,8 +46,8 @@ __all__ = ["CampbellData", "PerRevCrossing", "parse_speeds", "track_by_mac", "ma
 
 _GUARD = 3
 
-_CROSSINGS = ("crossings root-found on this model between grid speeds (the error listed is "
-              "the root-finder's; the model's own error is that of its frequencies)")
+_CROSSINGS = ("crossings root-found on this model between grid speeds (each with the "
+              "root-finder's bound and what the model's estimated error moves it by)")
 
 
 @dataclass(frozen=True, eq=False)
