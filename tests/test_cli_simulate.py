@@ -65,6 +65,8 @@ def test_an_unmeasurable_integrator_share_is_said(capsys):
     out = json.loads(capsys.readouterr().out)
     assert out["error_budget"]["integrator"] is None
     assert any("not measured" in w for w in out["warnings"])
+    # the rest of the budget is within the tolerance, but an unmeasured part is not "met"
+    assert out["total_estimated_error"] <= out["tolerance"] and out["met"] is False
 
 
 def test_diverged_slew_reports_when_and_why(capsys):

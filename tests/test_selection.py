@@ -402,3 +402,19 @@ def test_a_selection_solves_each_mesh_once(monkeypatch):
                                       route="fe")
     assert answer.model.full and answer.model.size > 0
     assert solved and len(solved) == len(set(solved)) and not chosen
+
+
+def test_an_answer_with_an_unmeasured_part_is_not_met():
+    # a left-out effect that could not be measured (None) once counted as zero: the answer
+    # was "met" with the axial field "an unknown amount" (found by the audit)
+    from compare.selection.records import Answer, ModelRecord
+
+    record = ModelRecord(route="amm", size=5, basis="b", full=False, planes=("in",),
+                         dofs=("bending in-plane",), left_out=(), estimator="e", cost_s=0.0,
+                         explicit=False)
+    known = Answer(kind="frequencies", value={}, estimated_error=1e-7, tolerance=1e-6,
+                   units="relative", model=record, budget={"axial_field": 2e-7})
+    unknown = replace(known, budget={"axial_field": None})
+    assert known.met and known.unmeasured == ()
+    assert unknown.total_error == 1e-7 and unknown.unmeasured == ("axial_field",)
+    assert not unknown.met and unknown.to_dict()["met"] is False

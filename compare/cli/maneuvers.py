@@ -153,9 +153,15 @@ def _not_met(summary: dict, residual: bool = False) -> str:
               "integrator": "the integrator asked for: --integrator auto"}.get(largest, "")
     total = summary["total_estimated_error"]
     units = summary["error_units"]
-    text = (f"NOT MET: total estimated error {total:.1e} > tolerance "
-            f"{summary['tolerance']:.1e} ({units})" if total is not None else
-            "NOT MET: the error could not be estimated")
+    unmeasured = [k for k, v in summary["error_budget"].items() if v is None]
+    if total is None:
+        text = "NOT MET: the error could not be estimated"
+    elif total <= summary["tolerance"] and unmeasured:
+        return (f"NOT MET: {', '.join(unmeasured)} not measured (the rest totals {total:.1e} "
+                f"<= tolerance {summary['tolerance']:.1e} {units}; see the warnings)")
+    else:
+        text = (f"NOT MET: total estimated error {total:.1e} > tolerance "
+                f"{summary['tolerance']:.1e} ({units})")
     if largest is not None:
         text += f"; largest part: {largest} {parts[largest]:.1e}"
     return text + (f" ({advice})" if advice else "")

@@ -83,9 +83,14 @@ def _accuracy_line(payload: dict) -> str:
     line += "".join(f"\n{note}" for note in record["notes"]
                     if note.startswith("axial field included"))
     if not payload["met"]:
-        line += (f"\nNOT MET: total estimated error {payload['total_estimated_error']:.1e} > "
-                 f"{payload['tolerance']:.1e}" + _advice(payload["error_budget"],
-                                                        record["explicit"], record["route"]))
+        unmeasured = [k for k, v in payload["error_budget"].items() if v is None]
+        total, tolerance = payload["total_estimated_error"], payload["tolerance"]
+        if total is not None and total <= tolerance and unmeasured:
+            line += (f"\nNOT MET: {', '.join(unmeasured)} not measured (the rest totals "
+                     f"{total:.1e} <= {tolerance:.1e})")
+        else:
+            line += (f"\nNOT MET: total estimated error {total:.1e} > {tolerance:.1e}"
+                     + _advice(payload["error_budget"], record["explicit"], record["route"]))
     return line
 
 

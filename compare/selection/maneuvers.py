@@ -158,6 +158,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
             left_out.append(LeftOut("axial field (full model)", None,
                                     "simplified model asked for; with the axial field the run "
                                     "ends differently (one diverges, the other does not)"))
+            budget["axial_field"] = None  # unbounded: the answer cannot be called met
     elif not scene.axial_known:
         left_out.append(LeftOut("axial field (full model)", None,
                                 "the scene gives no axial stiffness: inextensible beam"))

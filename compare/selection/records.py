@@ -101,7 +101,9 @@ class Answer:
 
     ``estimated_error`` bounds the discretization error (relative for spectra, metres for
     tip deflections); ``budget`` adds what was left out, so ``total_error`` is the estimate
-    against the physics the scene describes. ``met`` says whether it is within ``tolerance``.
+    against the physics the scene describes. A budget entry of None is a part that could not
+    be measured: ``total_error`` then counts the rest, and the answer is not ``met``, whatever
+    the total. ``met`` says whether it is within ``tolerance``.
     """
 
     kind: str
@@ -123,9 +125,15 @@ class Answer:
         return self.estimated_error + sum(v for v in self.budget.values() if v is not None)
 
     @property
+    def unmeasured(self) -> tuple[str, ...]:
+        """Parts of the budget that could not be measured."""
+        return tuple(k for k, v in self.budget.items() if v is None)
+
+    @property
     def met(self) -> bool:
-        """Whether the total estimate is within the tolerance."""
-        return self.total_error is not None and self.total_error <= self.tolerance
+        """Whether the total estimate is within the tolerance, every part of it measured."""
+        return (self.total_error is not None and not self.unmeasured
+                and self.total_error <= self.tolerance)
 
     def to_dict(self) -> dict:
         """JSON-ready fields."""

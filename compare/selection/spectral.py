@@ -379,6 +379,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         if effect is None:
             notes.append("axial field effect could not be measured (assumed-mode route "
                          "refuses this structure); left out unbounded")
+            budget["axial_field"] = None  # unknown: the answer cannot be called met
         elif effect > SAFETY * rtol:
             wants_full = True
             first = chosen
@@ -401,8 +402,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         left_out.append(LeftOut("axial field (full model)", effect,
                                 "simplified model asked for; measured, full against "
                                 "simplified: " + (detail or "an unknown amount")))
-        if effect is not None:
-            budget["axial_field"] = effect
+        budget["axial_field"] = effect  # None: unknown, so not met
     elif not scene.axial_known and not wants_full:
         left_out.append(LeftOut("axial field (full model)", None,
                                 "the scene gives no axial stiffness: inextensible beam"))
