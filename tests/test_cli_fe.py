@@ -12,9 +12,9 @@ import pytest
 from compare.cli import main
 from fem_beam import PAPER_BEAM, campbell, frequencies
 
-KEYS = {"method", "model", "plane", "omega_rad_s", "count", "elements", "eigenvalues_rad2_s2",
-        "frequencies_hz", "stable", "growth_rate_1_s", "full", "instability",
-        "flutter_frequency_hz", "warnings", "provenance",
+KEYS = {"method", "model", "plane", "hub", "omega_rad_s", "count", "elements",
+        "eigenvalues_rad2_s2", "frequencies_hz", "stable", "growth_rate_1_s", "full",
+        "instability", "flutter_frequency_hz", "warnings", "provenance",
         "estimated_error", "error_units", "tolerance", "error_budget", "total_estimated_error",
         "met", "model_record"}
 

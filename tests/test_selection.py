@@ -157,9 +157,11 @@ def test_the_default_mesh_at_high_spin_does_not_underestimate(rtol):
 
 
 def test_unreachable_tolerance_is_refused_with_the_reason():
-    with pytest.raises(SelectionError, match="has no hub degree of freedom"):
+    # the assumed modes converge too slowly with this tip mass, and the free-hub mesh stops
+    # at its dense solve's 400 elements, 2.4e-10 plus round-off 1.4e-10 (1e-9 it now meets)
+    with pytest.raises(SelectionError, match="the dense solve's limit of 400 elements"):
         select_spectrum(replace(PAPER_SCENE, tip_mass=2 * PAPER_SCENE.beam_mass), "out",
-                        "free", "foam", [2.0], 4, 1e-9, full=False)
+                        "free", "foam", [2.0], 4, 1e-10, full=False)
 
 
 def test_tlam_critical_speed_is_the_first_cantilever_frequency():
@@ -228,12 +230,12 @@ def test_run_writes_one_file_per_analysis_and_a_summary(tmp_path, capsys):
 
 def test_run_reports_what_it_cannot_meet_with_exit_1(tmp_path, capsys):
     scene = tmp_path / "hard.toml"
-    scene.write_text(SMALL.format(rtol=1e-9).replace('planes = ["out"]',
-                                                    'planes = ["out"]\nhub = "free"')
+    scene.write_text(SMALL.format(rtol=1e-10).replace('planes = ["out"]',
+                                                     'planes = ["out"]\nhub = "free"')
                      .replace("[hub]", "[tip]\nmass = 3.9\n[hub]"))
     assert main(["run", str(scene), "--out", str(tmp_path / "o")]) == 1
     out = capsys.readouterr().out
-    assert "CANNOT MEET" in out and "no hub degree of freedom" in out
+    assert "CANNOT MEET" in out and "dense solve's limit of 400 elements" in out
     summary = json.loads((tmp_path / "o" / "summary.json").read_text())
     assert not summary["met"] and summary["analyses"][0]["failures"]
 

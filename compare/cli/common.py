@@ -116,7 +116,8 @@ def amm_options(parser: argparse.ArgumentParser, hub: bool) -> None:
                         help="assumed modes per field, amm only (default: fewest meeting --rtol)")
     if hub:
         parser.add_argument("--hub", choices=["prescribed", "free"],
-                            help="hub rotation prescribed (default) or free, amm only")
+                            help="hub rotation prescribed (default) or free (fe: simplified "
+                            "model, uniform beams with a point tip mass)")
         full_option(parser, "both routes")
 
 

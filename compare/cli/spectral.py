@@ -25,7 +25,9 @@ _MODELS = ["natural", "tlam", "foam"]
 
 def _title(payload: dict) -> str:
     if payload["method"] == "fe":
-        detail = f"{payload['elements']} elements" + (", full model" if payload["full"] else "")
+        detail = (f"{payload['elements']} elements"
+                  + (", hub free" if payload.get("hub") == "free" else "")
+                  + (", full model" if payload["full"] else ""))
     else:
         detail = (f"{payload['modes']} assumed modes, hub {payload['hub']}, "
                   f"{'full' if payload['full'] else 'simplified'} model")
@@ -57,7 +59,7 @@ def _frequencies(args: argparse.Namespace) -> str:
     from compare.output.files import frequency_table, to_json
     from compare.selection import commands
 
-    only_for(args, "amm", {"--modes": args.modes, "--hub": args.hub})
+    only_for(args, "amm", {"--modes": args.modes})
     only_for(args, "fe", {"--elements": args.elements})
     check_route_sizes(args)
     payload = commands.frequencies_payload(

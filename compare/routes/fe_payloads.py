@@ -11,15 +11,18 @@ __all__ = ["frequencies_payload", "critical_speed_payload", "campbell_rows"]
 
 def frequencies_payload(beam: fem_beam.Beam, model: str, omega_rad_s: float, count: int,
                         elements: int | None = None, full: bool = False,
-                        result=None) -> dict:
+                        result=None, hub: str = "prescribed") -> dict:
     """``flexsat frequencies --method fe --json`` as a dict.
 
     ``instability`` per mode: null, ``divergence`` or (full model only) ``flutter``; a
     flutter mode has a growth rate and a ``flutter_frequency_hz`` (its ``frequencies_hz`` is
     null, as for every unstable mode of either route). ``result``: the
     ``fem_beam.frequencies`` result of exactly this request when the caller has it (the
-    selector solved it), else it is solved here.
+    selector solved it), else it is solved here; for ``hub="free"`` it must be given (a
+    :class:`compare.routes.fe_free_hub.FreeHubSpectrum`).
     """
+    if result is None and hub == "free":
+        raise ValueError("the free-hub FE spectrum needs its solved result")
     if result is None:
         result = fem_beam.frequencies(beam, omega_rad_s, model, count, elements, full=full)
     instability = (list(result.instability) if full else
@@ -29,6 +32,7 @@ def frequencies_payload(beam: fem_beam.Beam, model: str, omega_rad_s: float, cou
         "method": "fe",
         "model": model,
         "plane": beam.plane,
+        "hub": hub,
         "omega_rad_s": result.omega_rad_s,
         "count": result.count,
         "elements": result.elements,

@@ -45,7 +45,8 @@ def frequencies_payload(scene: Scene, method: str, plane: str | None, model: str
         solved = answer.results[0] if len(answer.results) == 1 else None
         payload = fe_payloads.frequencies_payload(fe_beam(scene, plane), model, omega_rad_s,
                                                   count, answer.model.size,
-                                                  full=answer.model.full, result=solved)
+                                                  full=answer.model.full, result=solved,
+                                                  hub=hub)
     else:
         from compare.routes import amm_payloads
         from compare.selection.assembly import modal_matrices

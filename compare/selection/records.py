@@ -132,8 +132,8 @@ class Answer:
     @property
     def met(self) -> bool:
         """Whether the total estimate is within the tolerance, every part of it measured."""
-        return (self.total_error is not None and not self.unmeasured
-                and self.total_error <= self.tolerance)
+        return bool(self.total_error is not None and not self.unmeasured
+                    and self.total_error <= self.tolerance)
 
     def to_dict(self) -> dict:
         """JSON-ready fields."""

@@ -113,17 +113,29 @@ class _FeSolves:
     2 272 elements the repeated choice and full solve were 3.5 of 12 s.
     """
 
-    def __init__(self, scene: Scene, plane: str, model: str, count: int):
+    def __init__(self, scene: Scene, plane: str, model: str, count: int,
+                 hub: str = "prescribed"):
         self.scene, self.plane, self.model, self.count = scene, plane, model, count
+        self.hub = hub
         self._spectra: dict = {}
         self._choices: dict = {}
 
     def spectrum(self, speeds, elements: int, full: bool):
-        """As :func:`fe_spectrum` for this request's scene, plane, model and count."""
+        """As :func:`fe_spectrum` for this request's scene, plane, model, count and hub (the
+        free hub: :func:`compare.routes.fe_free_hub.free_hub_spectrum`, simplified model)."""
         key = (tuple(speeds), int(elements), bool(full))
         if key not in self._spectra:
-            self._spectra[key] = fe_spectrum(self.scene, self.plane, self.model, speeds,
-                                             self.count, elements, full)
+            if self.hub == "free":
+                from compare.routes.fe_free_hub import free_hub_spectrum
+
+                beam = fe_beam(self.scene, self.plane)
+                results = [free_hub_spectrum(beam, self.scene.hub_inertia, w, self.model,
+                                             self.count, elements) for w in speeds]
+                self._spectra[key] = (results, np.array([r.eigenvalues_rad2_s2[:self.count]
+                                                         for r in results]))
+            else:
+                self._spectra[key] = fe_spectrum(self.scene, self.plane, self.model, speeds,
+                                                 self.count, elements, full)
         return self._spectra[key]
 
     def converged(self, omega: float, rtol: float):
@@ -146,6 +158,13 @@ class _FeSolves:
             self._choices[omega, rtol] = fem_beam.choose_elements(
                 fe_beam(self.scene, self.plane), self.model, omega, self.count, rtol)
         return self._choices[omega, rtol]
+
+
+def _free_hub_refusal(scene: Scene, plane: str) -> str | None:
+    """Why the mesh route cannot take this free hub (None: it can)."""
+    from compare.routes.fe_free_hub import supports
+
+    return supports(fe_beam(scene, plane), scene.hub_inertia)
 
 
 def _ladder(count: int, start: int = 4) -> list[int]:
@@ -196,12 +215,27 @@ def _amm_select(scene, plane, hub, model, speeds, count, rtol, full, start=4,
 
 
 def _fe_select(solves: _FeSolves, speeds, rtol, full):
-    if not full and len(speeds) == 1:
+    free = solves.hub == "free"
+    if not full and not free and len(speeds) == 1:
         # one speed: the mesh check's solve is the answer (no second solve of the same mesh)
         result, choice = solves.converged(speeds[0], rtol)
         return choice.elements, max(choice.estimated_error, ROUNDOFF_FLOOR), [result]
     choices = [solves.choice(w, rtol) for w in speeds]
     elements = max(c.elements for c in choices)
+    if free:
+        from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
+
+        # the prescribed hub's mesh is where the free hub starts (the hub row adds one
+        # coupling, not resolution), then Richardson decides, up to the dense solve's limit
+        elements = min(elements, DENSE_ELEMENT_LIMIT)
+        while True:
+            results, estimate = _fe_estimate(solves, speeds, elements, False)
+            if estimate <= SAFETY * rtol:
+                return elements, estimate, results
+            if elements >= DENSE_ELEMENT_LIMIT:
+                raise ValueError(f"the free-hub mesh reaches {estimate:.1e} at the dense "
+                                 f"solve's limit of {DENSE_ELEMENT_LIMIT} elements")
+            elements = min(2 * elements, DENSE_ELEMENT_LIMIT)
     if full:
         # the mesh rule knows the bending part only: check the full model by Richardson and
         # refine until it meets the tolerance too
@@ -223,13 +257,23 @@ def _fe_estimate(solves: _FeSolves, speeds, elements, full):
     ``elements`` elements, against the meshes
     :func:`compare.selection.richardson.check_meshes` names."""
     results, lam = solves.spectrum(speeds, elements, full)
-    meshes = check_meshes(elements, solves.count)
+    if solves.hub == "free":
+        from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
+
+        meshes = check_meshes(elements, solves.count, limit=DENSE_ELEMENT_LIMIT)
+    else:
+        meshes = check_meshes(elements, solves.count)
     _, check = solves.spectrum(speeds, meshes[0], full)
     _, further = solves.spectrum(speeds, meshes[1], full)
     scale = _scale(solves.scene)
     gap = relative_gaps(*coarse_then_fine(lam, check, elements, meshes[0]), scale)
     gap_next = relative_gaps(*coarse_then_fine(check, further, meshes[0], meshes[1]), scale)
     error = float(np.max(error_from_gaps(elements, meshes, gap, gap_next)))
+    if solves.hub == "free":
+        from compare.plant.plant import FE_ROUNDOFF_FACTOR
+
+        # the dense free-hub solve's round-off, which Richardson does not see (as the plant)
+        error += FE_ROUNDOFF_FACTOR * float(np.finfo(float).eps) * elements**2
     return results, max(error, ROUNDOFF_FLOOR)
 
 
@@ -275,7 +319,8 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         The structure.
     plane : {"in", "out"}
     hub : {"prescribed", "free"}
-        The free hub is modelled by the assumed-mode route only.
+        The free hub: the assumed modes first, then the mesh with the hub row (simplified
+        model, uniform beams with a point tip mass, :mod:`compare.routes.fe_free_hub`).
     model : {"natural", "tlam", "foam"}
     speeds : sequence of float
         Spin speeds (rad/s).
@@ -319,7 +364,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         route = "fe"
     reasons: list[str] = []
     wants_full = bool(full)
-    solves = _FeSolves(scene, plane, model, count)
+    solves = _FeSolves(scene, plane, model, count, hub)
 
     def attempt(use_full: bool, start: int = 4):
         reasons.clear()
@@ -345,9 +390,11 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
                     raise
                 reasons.append(f"amm: {exc}")
         if route in (None, "fe"):
-            if hub == "free":
-                reasons.append("fe: the finite-element route has no hub degree of freedom "
-                               "(free hub)")
+            if hub == "free" and use_full:
+                reasons.append("fe: the free hub on the mesh route is the simplified model's "
+                               "only (the full one: --method amm)")
+            elif hub == "free" and _free_hub_refusal(scene, plane) is not None:
+                reasons.append(f"fe: {_free_hub_refusal(scene, plane)}")
             elif use_full and not fe_supports_full():
                 reasons.append("fe: no full (axial) finite-element model yet")
             else:
