@@ -3,10 +3,11 @@
 The tip deflection is compared, sample by sample, between n modes and a richer n' = n +
 max(2, n/4); the smallest n whose worst difference is within ``SAFETY · atol`` answers, and
 that difference is its estimated error (modes above n are dropped, the n' run bounds what they
-carry). The integrator's own tolerance is set three orders below the tip tolerance relative
-to the beam length, so time stepping does not mask the modal truncation. The axial field is
-measured with the smallest basis (full against simplified, n = 2) and built only when it
-changes the tip by more than the tolerance allows.
+carry). With a tip body the error converges as n^-3 only and the difference is extrapolated
+to the tail (:func:`tail_factor`). The integrator's own tolerance is set three orders below
+the tip tolerance relative to the beam length, so time stepping does not mask the modal
+truncation. The axial field is measured with the smallest basis (full against simplified,
+n = 2) and built only when it changes the tip by more than the tolerance allows.
 """
 
 from __future__ import annotations
@@ -60,6 +61,32 @@ def _first_rung(start_modes: int | None) -> int:
             or start_modes < 1:
         raise ValueError(f"start_modes must be an integer >= 1, got {start_modes!r}")
     return max(i for i, n in enumerate(_LADDER) if n <= max(start_modes, _LADDER[0]))
+
+
+TAIL_ORDER = 3.0
+"""Algebraic order e(n) ~ n^-p the tip error of n modes converges at with a tip body: the
+clamped-free modes miss the shear a tip mass puts on the free end, and with the heaviest
+shipped tip mass (scenes/heavy_tip_mass.toml) the tip error falls as n^-3.0 from n = 20 to 40
+(against n = 80)."""
+
+TAIL_BUDGET = 0.9
+"""Share of the tolerance the extrapolated tail and the axial field left out may fill
+together; the rest is for the printed run's integrator (docs/guide/maneuvers.md)."""
+
+
+def tail_factor(n: int, scene: Scene) -> float:
+    """How much the tip error of n modes may exceed its gap to n' = richer(n).
+
+    The gap d = |e(n) - e(n')| misses the error n' itself still carries. Without a tip body
+    the clamped-free modes meet the free end's conditions and the tip error falls fast: the
+    gap was measured at 0.6-1 of the error (the selector's SAFETY covers that), factor 1. A
+    tip mass loads the free end with a shear the modes cannot carry and the error falls as
+    n^-3 (:data:`TAIL_ORDER`): e(n) = d / (1 - (n/n')^p), 1.95 at n' = 1.25 n, where the gap
+    alone was measured at half the error of n = 14 ... 24 modes.
+    """
+    if not (scene.tip_mass > 0.0 or scene.tip_rotary_inertia > 0.0):
+        return 1.0
+    return 1.0 / (1.0 - (n / richer_modes(n)) ** TAIL_ORDER)
 
 
 def _difference(a, b) -> float:
@@ -166,9 +193,18 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
     def rung(n: int) -> tuple[bool, float, bool]:
         estimate = _difference(fly(n, use_full), fly(richer_modes(n), use_full))
         diverged = runs[n, use_full].status == "diverged"
-        tolerance = (DIVERGENCE_TIME_RTOL * runs[n, use_full].t_stop_s if diverged
-                     else SAFETY * atol_tip_m)
-        return estimate <= tolerance, estimate, diverged
+        if diverged:
+            return (estimate <= DIVERGENCE_TIME_RTOL * runs[n, use_full].t_stop_s, estimate,
+                    True)
+        meets = estimate <= SAFETY * atol_tip_m
+        if math.isfinite(estimate):
+            # the gap to n' misses what n' itself carries: extrapolate the tail; the axial
+            # field counts when the selector left it out, not when it was asked to (no n
+            # brings that part down)
+            estimate *= tail_factor(n, scene)
+            axial = (budget.get("axial_field") or 0.0) if full is None else 0.0
+            meets = meets and estimate + axial <= TAIL_BUDGET * atol_tip_m
+        return meets, estimate, False
 
     def climb(i: int) -> tuple[int | None, float, bool]:
         """The ladder from rung ``i``: (n, estimate, diverged) of the answer, n None when
@@ -203,9 +239,10 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
             chosen = climb(0)
     n, estimate, diverged = chosen
     if n is None:
-        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip "
-                             f"{estimate:.1e} m from n = {richer_modes(_LADDER[-1])}, above "
-                             f"atol_tip_m {atol_tip_m:g}")
+        raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip an "
+                             f"estimated {estimate:.1e} m off (their gap to n = "
+                             f"{richer_modes(_LADDER[-1])} extrapolated at order "
+                             f"{TAIL_ORDER:g}), above atol_tip_m {atol_tip_m:g}")
     trajectory = runs[n, use_full]
     left_out.append(LeftOut(f"bending modes above n = {n}", None if diverged else estimate,
                             f"dropped; the n = {richer_modes(n)} run bounds what they carry"))

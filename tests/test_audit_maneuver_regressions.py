@@ -1,0 +1,59 @@
+"""Regressions found by the maneuver audit (experiments/audit_maneuvers.py): maneuver answers
+whose printed accuracy was wrong. Each test failed before its fix; the truth is independent
+of the answer's own estimate: the same maneuver on the full model with many more modes at
+integrator rtol 1e-11 (named in each test)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from amm.maneuvers import TorqueSlew
+from amm.simulation import simulate
+from compare.scenes.beam_scene import amm_satellite, load_scene
+from compare.selection.maneuvers import SAMPLES, select_maneuver
+from compare.selection.records import SelectionError
+
+HEAVY = Path(__file__).resolve().parents[1] / "scenes" / "heavy_tip_mass.toml"
+SLEW = TorqueSlew(100.0, 15.0)  # the scene's own torque-slew analysis, 30 s
+
+
+def _reference(scene, modes: int) -> np.ndarray:
+    # the full model (the scene gives an axial stiffness), exponential integrator at rtol
+    # 1e-11: its integrator error is ~1e-11 m, far below the modal errors measured here
+    return simulate(amm_satellite(scene, "in", hub="free"), SLEW, "foam", 30.0, modes=modes,
+                    full=True, method="exponential", rtol=1e-11, atol=1e-13, samples=SAMPLES,
+                    max_steps=20_000_000).tip_deflection_m
+
+
+def test_a_tip_mass_answer_estimates_the_error_its_modes_leave():
+    # With a tip mass the clamped-free modes converge at the tip as n^-3 only, and the gap
+    # to n' = 1.25 n is half the error: n = 14 printed 4.0e-5 m for a true 8.6e-5 m (0.47x),
+    # one step from calling a tolerance met that is not (see the slow test below).
+    # Truth: n = 60 (its own error against n = 80 is 6e-7 m, under 1 % of the one measured).
+    scene = load_scene(HEAVY)
+    answer = select_maneuver(scene, SLEW, "foam", 30.0, 1e-4, kind="torque-slew")
+    true = float(np.max(np.abs(np.asarray(answer.value["tip_deflection_m"])
+                               - _reference(scene, 60))))
+    assert answer.met and true <= 1e-4
+    assert 0.7 * true <= answer.total_error <= 2.0 * true
+
+
+@pytest.mark.slow
+def test_a_tip_mass_answer_is_not_called_met_beyond_its_tolerance():
+    # At 1.7e-5 m the simplified n = 24 was called met (estimate 8.4e-6 m + axial field
+    # 1.6e-6 m) while its tip is 1.81e-5 m from n = 80 (n = 80 itself is within ~4e-7 m of the
+    # limit: n = 60 against 80 differs by 6.4e-7 m at the measured order 3), so its true
+    # error is at least 1.77e-5 m. Now n = 24 is not enough and the selector says so.
+    scene = load_scene(HEAVY)
+    tolerance = 1.7e-5
+    reference = _reference(scene, 80)
+    try:
+        answer = select_maneuver(scene, SLEW, "foam", 30.0, tolerance, kind="torque-slew")
+    except SelectionError as exc:
+        assert "n = 24 modes leave the tip" in str(exc)
+        return
+    true = float(np.max(np.abs(np.asarray(answer.value["tip_deflection_m"]) - reference)))
+    assert not answer.met or true + 4e-7 <= tolerance
