@@ -69,6 +69,11 @@ clamped-free modes miss the shear a tip mass puts on the free end, and with the 
 shipped tip mass (scenes/heavy_tip_mass.toml) the tip error falls as n^-3.0 from n = 20 to 40
 (against n = 80)."""
 
+TAIL_ORDER_ROTARY = 1.0
+"""The same with a tip rotary inertia: the modes miss the moment it puts on the free end, and
+the tip error falls as n^-1 (heavy_tip_mass with a 10 kg·m² tip body: the gaps to n = 80 at
+n = 30, 40, 60 fall in the ratios 1/n gives to 2 %)."""
+
 TAIL_BUDGET = 0.9
 """Share of the tolerance the extrapolated tail and the axial field left out may fill
 together; the rest is for the printed run's integrator (docs/guide/maneuvers.md)."""
@@ -82,11 +87,16 @@ def tail_factor(n: int, scene: Scene) -> float:
     gap was measured at 0.6-1 of the error (the selector's SAFETY covers that), factor 1. A
     tip mass loads the free end with a shear the modes cannot carry and the error falls as
     n^-3 (:data:`TAIL_ORDER`): e(n) = d / (1 - (n/n')^p), 1.95 at n' = 1.25 n, where the gap
-    alone was measured at half the error of n = 14 ... 24 modes.
+    alone was measured at half the error of n = 14 ... 24 modes; a tip rotary inertia loads it
+    with a moment too and the order drops to 1 (:data:`TAIL_ORDER_ROTARY`: 5 at 1.25 n).
     """
-    if not (scene.tip_mass > 0.0 or scene.tip_rotary_inertia > 0.0):
+    if scene.tip_rotary_inertia > 0.0:
+        order = TAIL_ORDER_ROTARY
+    elif scene.tip_mass > 0.0:
+        order = TAIL_ORDER
+    else:
         return 1.0
-    return 1.0 / (1.0 - (n / richer_modes(n)) ** TAIL_ORDER)
+    return 1.0 / (1.0 - (n / richer_modes(n)) ** order)
 
 
 def _difference(a, b) -> float:
