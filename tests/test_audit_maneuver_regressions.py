@@ -60,19 +60,22 @@ def test_a_tip_mass_answer_is_not_called_met_beyond_its_tolerance():
 
 
 @pytest.mark.slow
-def test_a_tip_rotary_inertia_answer_is_not_called_met_beyond_its_tolerance():
+@pytest.mark.parametrize("tip", [{"tip_rotary_inertia": 10.0}, {"tip_offset": 0.5}])
+def test_a_tip_rotary_inertia_answer_is_not_called_met_beyond_its_tolerance(tip):
     # A tip rotary inertia (10 kg·m² on heavy_tip_mass) puts a moment on the free end the
     # clamped-free modes cannot carry: the tip error falls as n^-1 and the gap to n' = 1.25 n
     # is a fifth of it. At 3e-3 m n = 8 was called met (estimate 1.3e-3 m) with its tip
     # 4.0e-3 m from n = 80. n = 80 itself: the gaps to it at n = 30 and 60 give C/n with
-    # C = 0.025-0.026 m, so it is within 3.5e-4 m of the limit.
+    # C = 0.025-0.026 m, so it is within 3.5e-4 m of the limit. The tip mass 0.5 m off the
+    # end (a moment arm) converges the same way: n = 30, 40, 60 are 6.0e-4, 3.4e-4, 1.1e-4 m
+    # from n = 80 (C = 0.026-0.029 m, n = 80 within 3.6e-4 m of the limit).
     import dataclasses
 
-    scene = dataclasses.replace(load_scene(HEAVY), tip_rotary_inertia=10.0)
+    scene = dataclasses.replace(load_scene(HEAVY), **tip)
     tolerance = 3e-3
     answer = select_maneuver(scene, SLEW, "foam", 30.0, tolerance, full=False,
                              kind="torque-slew")
     true = float(np.max(np.abs(np.asarray(answer.value["tip_deflection_m"])
                                - _reference(scene, 80))))
-    assert answer.met and true + 3.5e-4 <= tolerance
-    assert 0.7 * true <= answer.total_error <= 3.0 * (true + 3.5e-4)
+    assert answer.met and true + 3.6e-4 <= tolerance
+    assert 0.7 * true <= answer.total_error <= 3.0 * (true + 3.6e-4)

@@ -72,7 +72,8 @@ shipped tip mass (scenes/heavy_tip_mass.toml) the tip error falls as n^-3.0 from
 TAIL_ORDER_ROTARY = 1.0
 """The same with a tip rotary inertia: the modes miss the moment it puts on the free end, and
 the tip error falls as n^-1 (heavy_tip_mass with a 10 kg·m² tip body: the gaps to n = 80 at
-n = 30, 40, 60 fall in the ratios 1/n gives to 2 %)."""
+n = 30, 40, 60 fall in the ratios 1/n gives to 2 %; the same with the tip mass 0.5 m off
+the end)."""
 
 TAIL_BUDGET = 0.9
 """Share of the tolerance the extrapolated tail and the axial field left out may fill
@@ -87,10 +88,11 @@ def tail_factor(n: int, scene: Scene) -> float:
     gap was measured at 0.6-1 of the error (the selector's SAFETY covers that), factor 1. A
     tip mass loads the free end with a shear the modes cannot carry and the error falls as
     n^-3 (:data:`TAIL_ORDER`): e(n) = d / (1 - (n/n')^p), 1.95 at n' = 1.25 n, where the gap
-    alone was measured at half the error of n = 14 ... 24 modes; a tip rotary inertia loads it
-    with a moment too and the order drops to 1 (:data:`TAIL_ORDER_ROTARY`: 5 at 1.25 n).
+    alone was measured at half the error of n = 14 ... 24 modes; a tip rotary inertia or a tip
+    mass off the beam's end loads it with a moment too and the order drops to 1
+    (:data:`TAIL_ORDER_ROTARY`: 5 at 1.25 n).
     """
-    if scene.tip_rotary_inertia > 0.0:
+    if scene.tip_rotary_inertia > 0.0 or (scene.tip_mass > 0.0 and scene.tip_offset != 0.0):
         order = TAIL_ORDER_ROTARY
     elif scene.tip_mass > 0.0:
         order = TAIL_ORDER
