@@ -148,7 +148,15 @@ def read_tip(path: Path) -> np.ndarray:
 def scene_file(name: str) -> Scene:
     from compare.scenes.beam_scene import load_scene
 
-    return load_scene(ROOT / "scenes" / name)
+    return load_scene(name if Path(name).is_absolute() else ROOT / "scenes" / name)
+
+
+def tip_body_scene(key: str, value: str) -> str:
+    """heavy_tip_mass.toml with one more [tip] key, written to the audit's folder."""
+    text = (ROOT / "scenes" / "heavy_tip_mass.toml").read_text()
+    path = TMP / f"heavy_tip_{key}.toml"
+    path.write_text(text.replace("[tip]\n", f"[tip]\n{key} = {value}\n"))
+    return str(path)
 
 
 # ----------------------------------------------------------------------------- simulate
@@ -255,6 +263,14 @@ SCENE_CASES = [
       "--atol-tip", "1e-5"]),
     ("kane foam tol 1e-6", "kane_spin_up.toml",
      ["slew", "--model", "foam", "--wf", "4", "--tf", "15", "--t-end", "30"]),
+    ("heavy tip + rotary 10 tol 3e-3", tip_body_scene("rotary_inertia", "10.0"),
+     ["torque", "--model", "foam", "--tau0", "100", "--t-end", "30", "--atol-tip", "3e-3"]),
+    ("heavy tip offset 0.5 tol 3e-3", tip_body_scene("offset", "0.5"),
+     ["torque", "--model", "foam", "--tau0", "100", "--t-end", "30", "--atol-tip", "3e-3"]),
+    ("heavy tip torque 100 tol 1.7e-5", "heavy_tip_mass.toml",
+     ["torque", "--model", "foam", "--tau0", "100", "--t-end", "30", "--atol-tip", "1.7e-5"]),
+    ("heavy tip torque 100 tol 3e-5", "heavy_tip_mass.toml",
+     ["torque", "--model", "foam", "--tau0", "100", "--t-end", "30", "--atol-tip", "3e-5"]),
     ("kane tlam (diverges)", "kane_spin_up.toml",
      ["slew", "--model", "tlam", "--wf", "4", "--tf", "15", "--t-end", "30"]),
 ]
@@ -263,8 +279,8 @@ SCENE_CASES = [
 def simulate_rows(only_scenes: bool = False) -> list[Row]:
     rows = [] if only_scenes else [simulate_case(case, args) for case, args in SIMULATE_CASES]
     for case, name, args in SCENE_CASES:
-        rows.append(simulate_case(case, [*args, "--scene", f"scenes/{name}"],
-                                  scene_file(name)))
+        path = name if Path(name).is_absolute() else f"scenes/{name}"
+        rows.append(simulate_case(case, [*args, "--scene", path], scene_file(name)))
     return rows
 
 
