@@ -252,9 +252,10 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
     n, estimate, diverged = chosen
     if n is None:
         raise SelectionError(f"{kind}: n = {MAX_MANEUVER_MODES} modes leave the tip an "
-                             f"estimated {estimate:.1e} m off (their gap to n = "
+                             f"estimated {estimate:.3g} m off (their gap to n = "
                              f"{richer_modes(_LADDER[-1])} extrapolated at order "
-                             f"{TAIL_ORDER:g}), above atol_tip_m {atol_tip_m:g}")
+                             f"{TAIL_ORDER:g}), above what atol_tip_m {atol_tip_m:g} "
+                             "allows")
     trajectory = runs[n, use_full]
     left_out.append(LeftOut(f"bending modes above n = {n}", None if diverged else estimate,
                             f"dropped; the n = {richer_modes(n)} run bounds what they carry"))
