@@ -69,3 +69,14 @@ def test_what_the_mesh_route_does_not_take_on_a_free_hub_is_said():
                                              "simplified model's only"):
         select_spectrum(PAPER_SCENE, "in", "free", "foam", [1.0], 3, 1e-6, route="fe",
                         full=True)
+
+
+def test_a_free_hub_without_its_inertia_is_bad_input_on_either_route(tmp_path, capsys):
+    # it read "cannot meet the tolerance" (exit 1) on the mesh route
+    scene = tmp_path / "s.toml"
+    scene.write_text("[beam]\nlength = 10.0\narea = 7.3025e-5\nsecond_moment = 8.0265e-9\n"
+                     "density = 2653.8\nyoungs_modulus = 6.9268e10\nhub_radius = 1.0\n")
+    for method in ("fe", "amm"):
+        assert main(["frequencies", "--scene", str(scene), "--hub", "free", "--model", "foam",
+                     "--omega", "1", "--method", method]) == 2
+        assert "no [hub] inertia, which a free hub needs" in capsys.readouterr().err

@@ -101,8 +101,8 @@ def free_hub_spectrum(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model:
     from compare.plant.second_order import modal_state_space
 
     if not 1 <= elements <= DENSE_ELEMENT_LIMIT:
-        raise ValueError(f"elements must be in [1, {DENSE_ELEMENT_LIMIT}] for the dense "
-                         f"free-hub solve, got {elements}")
+        raise ValueError(f"elements (--elements) must be in [1, {DENSE_ELEMENT_LIMIT}] for "
+                         f"the dense free-hub solve, got {elements}")
     why = supports(beam, hub_inertia_kg_m2)
     if why is not None:
         raise ValueError(f"free hub on the mesh route: {why}")

@@ -350,6 +350,9 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
 
     start = time.perf_counter()
     _check_request(speeds, count)
+    if hub == "free" and scene.hub_inertia is None:
+        # bad input on either route, not a tolerance no model meets
+        raise SceneError("the scene has no [hub] inertia, which a free hub needs (kg·m², > 0)")
     speeds = tuple(float(w) for w in speeds)
     explicit = modes is not None or elements is not None
     if modes is not None and isinstance(modes, int) and modes >= 1:
