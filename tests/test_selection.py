@@ -51,15 +51,17 @@ def test_heavy_tip_mass_falls_back_to_the_mesh_and_meets_the_tolerance():
 
 
 def test_flapwise_scene_never_builds_the_in_plane_model(monkeypatch):
+    from compare.selection import mesh_route
+
     built = []
-    for name in ("amm_satellite", "fe_beam"):
-        original = getattr(spectral, name)
+    for module, name in ((spectral, "amm_satellite"), (mesh_route, "fe_beam")):
+        original = getattr(module, name)
 
         def spy(scene, plane=None, *args, _original=original, **kwargs):
             built.append(plane)
             return _original(scene, plane, *args, **kwargs)
 
-        monkeypatch.setattr(spectral, name, spy)
+        monkeypatch.setattr(module, name, spy)
     case = load_case("scenes/flapwise_uniform.toml")
     analysis = case.analyses[1]
     answer = select_spectrum(case.scene, "out", analysis.hub, analysis.model,

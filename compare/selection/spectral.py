@@ -18,9 +18,18 @@ import time
 
 import numpy as np
 
-from compare.scenes.beam_scene import Scene, SceneError, amm_satellite, fe_beam
+from compare.scenes.beam_scene import Scene, SceneError, amm_satellite
+from compare.selection.gaps import SAFETY, relative_gap
+from compare.selection.gaps import spectrum_scale as _scale
+from compare.selection.mesh_route import (
+    MeshSolves,
+    fe_estimate,
+    fe_select,
+    fe_spectrum,
+    free_hub_refusal,
+)
 from compare.selection.records import ROUNDOFF_FLOOR, Answer, LeftOut, ModelRecord
-from compare.selection.richardson import check_meshes, coarse_then_fine, error_from_gaps
+from compare.selection.richardson import check_meshes
 
 __all__ = ["select_spectrum", "amm_spectrum", "fe_spectrum", "relative_gap", "MAX_MODES",
            "SAFETY", "fe_supports_full"]
@@ -36,11 +45,6 @@ PREFER_MESH_ABOVE = 16
 predicts more than this many modes: beyond it the 2n check (a dense gyroscopic problem of
 size 8n in the full model) costs more than a converged mesh (measured in the validation)."""
 
-SAFETY = 0.5
-"""The estimate must be below this fraction of the tolerance: the rest covers the gap
-between a lower-bound estimate and the true error (measured ratio ≥ 0.8 in the validation)."""
-
-
 def fe_supports_full() -> bool:
     """Whether ``fem_beam.frequencies`` takes ``full`` (the extensible FE model)."""
     import inspect
@@ -48,24 +52,6 @@ def fe_supports_full() -> bool:
     import fem_beam
 
     return "full" in inspect.signature(fem_beam.frequencies).parameters
-
-
-def relative_gaps(a: np.ndarray, b: np.ndarray, scale: float) -> np.ndarray:
-    """Relative difference of √|ω²| between eigenvalue arrays, entry by entry (half that of
-    ω²); 1 where the sign of ω² differs (stability not resolved)."""
-    a, b = np.asarray(a, float), np.asarray(b, float)
-    flipped = np.sign(a) != np.sign(b)
-    gap = np.abs(a - b) / np.maximum(np.abs(b), scale) / 2.0
-    return np.where(flipped & (np.abs(a - b) > scale * 1e-9), 1.0, gap)
-
-
-def relative_gap(a: np.ndarray, b: np.ndarray, scale: float) -> float:
-    """Worst relative difference of √|ω²| between eigenvalue arrays (half that of ω²)."""
-    return float(np.max(relative_gaps(a, b, scale)))
-
-
-def _scale(scene: Scene) -> float:
-    return scene.bending_stiffness / (scene.mass_per_length * scene.length**4)
 
 
 def amm_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, count: int, n: int,
@@ -91,80 +77,6 @@ def amm_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, count: 
                                                            full=full).eigenvalues_rad2_s2[:count]
                              for w in speeds])
     return results, lam, lam_rich
-
-
-def fe_spectrum(scene: Scene, plane: str, model: str, speeds, count: int, elements: int,
-                full: bool = False):
-    """FE results and eigenvalues (speeds × count) on ``elements`` elements."""
-    import fem_beam
-
-    beam = fe_beam(scene, plane)
-    extra = {"full": True} if full else {}
-    results = [fem_beam.frequencies(beam, w, model, count, elements, **extra) for w in speeds]
-    return results, np.array([r.eigenvalues_rad2_s2[:count] for r in results])
-
-
-class _FeSolves:
-    """The mesh solves of one selection, each made once.
-
-    With the axial field decided by measurement, one request solves the simplified mesh
-    (its choice), the full model on that mesh (the effect) and then the full model's ladder,
-    which starts from the same choice and estimates the same mesh first: at 100 modes on
-    2 272 elements the repeated choice and full solve were 3.5 of 12 s.
-    """
-
-    def __init__(self, scene: Scene, plane: str, model: str, count: int,
-                 hub: str = "prescribed"):
-        self.scene, self.plane, self.model, self.count = scene, plane, model, count
-        self.hub = hub
-        self._spectra: dict = {}
-        self._choices: dict = {}
-
-    def spectrum(self, speeds, elements: int, full: bool):
-        """As :func:`fe_spectrum` for this request's scene, plane, model, count and hub (the
-        free hub: :func:`compare.routes.fe_free_hub.free_hub_spectrum`, simplified model)."""
-        key = (tuple(speeds), int(elements), bool(full))
-        if key not in self._spectra:
-            if self.hub == "free":
-                from compare.routes.fe_free_hub import free_hub_spectrum
-
-                beam = fe_beam(self.scene, self.plane)
-                results = [free_hub_spectrum(beam, self.scene.hub_inertia, w, self.model,
-                                             self.count, elements) for w in speeds]
-                self._spectra[key] = (results, np.array([r.eigenvalues_rad2_s2[:self.count]
-                                                         for r in results]))
-            else:
-                self._spectra[key] = fe_spectrum(self.scene, self.plane, self.model, speeds,
-                                                 self.count, elements, full)
-        return self._spectra[key]
-
-    def converged(self, omega: float, rtol: float):
-        """``fem_beam.converged_frequencies`` of the simplified beam (result, choice)."""
-        import fem_beam
-
-        result, choice = fem_beam.converged_frequencies(
-            fe_beam(self.scene, self.plane), omega, self.model, self.count, rtol)
-        self._choices[omega, rtol] = choice
-        self._spectra[(omega,), choice.elements, False] = (
-            [result], np.array([result.eigenvalues_rad2_s2[:self.count]]))
-        return result, choice
-
-    def choice(self, omega: float, rtol: float):
-        """``fem_beam.choose_elements`` of the simplified beam: the same choice as
-        :meth:`converged` made (one rule, deterministic)."""
-        import fem_beam
-
-        if (omega, rtol) not in self._choices:
-            self._choices[omega, rtol] = fem_beam.choose_elements(
-                fe_beam(self.scene, self.plane), self.model, omega, self.count, rtol)
-        return self._choices[omega, rtol]
-
-
-def _free_hub_refusal(scene: Scene, plane: str) -> str | None:
-    """Why the mesh route cannot take this free hub (None: it can)."""
-    from compare.routes.fe_free_hub import supports
-
-    return supports(fe_beam(scene, plane), scene.hub_inertia)
 
 
 def _ladder(count: int, start: int = 4) -> list[int]:
@@ -212,69 +124,6 @@ def _amm_select(scene, plane, hub, model, speeds, count, rtol, full, start=4,
                               f"{need}{advice}"), None
         history.append((n, estimate))
     return None, f"n = {MAX_MODES} does not reach {rtol:g}", None
-
-
-def _fe_select(solves: _FeSolves, speeds, rtol, full):
-    free = solves.hub == "free"
-    if not full and not free and len(speeds) == 1:
-        # one speed: the mesh check's solve is the answer (no second solve of the same mesh)
-        result, choice = solves.converged(speeds[0], rtol)
-        return choice.elements, max(choice.estimated_error, ROUNDOFF_FLOOR), [result]
-    choices = [solves.choice(w, rtol) for w in speeds]
-    elements = max(c.elements for c in choices)
-    if free:
-        from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
-
-        # the prescribed hub's mesh is where the free hub starts (the hub row adds one
-        # coupling, not resolution), then Richardson decides, up to the dense solve's limit
-        elements = min(elements, DENSE_ELEMENT_LIMIT)
-        while True:
-            results, estimate = _fe_estimate(solves, speeds, elements, False)
-            if estimate <= SAFETY * rtol:
-                return elements, estimate, results
-            if elements >= DENSE_ELEMENT_LIMIT:
-                raise ValueError(f"the free-hub mesh reaches {estimate:.1e} at the dense "
-                                 f"solve's limit of {DENSE_ELEMENT_LIMIT} elements")
-            elements = min(2 * elements, DENSE_ELEMENT_LIMIT)
-    if full:
-        # the mesh rule knows the bending part only: check the full model by Richardson and
-        # refine until it meets the tolerance too
-        for _ in range(6):
-            results, estimate = _fe_estimate(solves, speeds, elements, True)
-            if estimate <= SAFETY * rtol:
-                return elements, estimate, results
-            elements = 2 * elements
-        raise ValueError(f"the full mesh model does not reach {rtol:g} with {elements} "
-                         "elements")
-    results, _ = solves.spectrum(speeds, elements, full)
-    # each speed's estimate was made on its own mesh; on the largest it is no larger
-    estimate = max(max(c.estimated_error for c in choices), ROUNDOFF_FLOOR)
-    return elements, estimate, results
-
-
-def _fe_estimate(solves: _FeSolves, speeds, elements, full):
-    """Richardson estimate (eigenvalue error ∝ h^p, p observed in [2, 4]) of the mesh of
-    ``elements`` elements, against the meshes
-    :func:`compare.selection.richardson.check_meshes` names."""
-    results, lam = solves.spectrum(speeds, elements, full)
-    if solves.hub == "free":
-        from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
-
-        meshes = check_meshes(elements, solves.count, limit=DENSE_ELEMENT_LIMIT)
-    else:
-        meshes = check_meshes(elements, solves.count)
-    _, check = solves.spectrum(speeds, meshes[0], full)
-    _, further = solves.spectrum(speeds, meshes[1], full)
-    scale = _scale(solves.scene)
-    gap = relative_gaps(*coarse_then_fine(lam, check, elements, meshes[0]), scale)
-    gap_next = relative_gaps(*coarse_then_fine(check, further, meshes[0], meshes[1]), scale)
-    error = float(np.max(error_from_gaps(elements, meshes, gap, gap_next)))
-    if solves.hub == "free":
-        from compare.plant.plant import FE_ROUNDOFF_FACTOR
-
-        # the dense free-hub solve's round-off, which Richardson does not see (as the plant)
-        error += FE_ROUNDOFF_FACTOR * float(np.finfo(float).eps) * elements**2
-    return results, max(error, ROUNDOFF_FLOOR)
 
 
 def _value(results, speeds, plane, hub, model, count) -> dict:
@@ -367,7 +216,7 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         route = "fe"
     reasons: list[str] = []
     wants_full = bool(full)
-    solves = _FeSolves(scene, plane, model, count, hub)
+    solves = MeshSolves(scene, plane, model, count, hub)
 
     def attempt(use_full: bool, start: int = 4):
         reasons.clear()
@@ -396,17 +245,17 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
             if hub == "free" and use_full:
                 reasons.append("fe: the free hub on the mesh route is the simplified model's "
                                "only (the full one: --method amm)")
-            elif hub == "free" and _free_hub_refusal(scene, plane) is not None:
-                reasons.append(f"fe: {_free_hub_refusal(scene, plane)}")
+            elif hub == "free" and free_hub_refusal(scene, plane) is not None:
+                reasons.append(f"fe: {free_hub_refusal(scene, plane)}")
             elif use_full and not fe_supports_full():
                 reasons.append("fe: no full (axial) finite-element model yet")
             else:
                 try:
                     if elements is not None:
-                        results, estimate = _fe_estimate(solves, speeds,
+                        results, estimate = fe_estimate(solves, speeds,
                                                          elements, use_full)
                         return "fe", elements, estimate, results
-                    ne, estimate, results = _fe_select(solves, speeds,
+                    ne, estimate, results = fe_select(solves, speeds,
                                                        rtol, use_full)
                     return "fe", ne, estimate, results
                 except SceneError:
@@ -486,7 +335,7 @@ def _check_request(speeds, count) -> None:
         raise ValueError(f"count must be an integer >= 1, got {count!r}")
 
 
-def _axial_effect(solves: _FeSolves, hub: str, speeds, chosen) -> tuple[float | None, str]:
+def _axial_effect(solves: MeshSolves, hub: str, speeds, chosen) -> tuple[float | None, str]:
     """Relative change of the lowest ``count`` modes when the axial field is added, and what
     it is in words (:func:`_axial_detail`; empty when it could not be measured).
 
