@@ -46,14 +46,15 @@ def test_a_tip_mass_answer_is_not_called_met_beyond_its_tolerance():
     # At 1.7e-5 m the simplified n = 24 was called met (estimate 8.4e-6 m + axial field
     # 1.6e-6 m) while its tip is 1.81e-5 m from n = 80 (n = 80 itself is within ~4e-7 m of the
     # limit: n = 60 against 80 differs by 6.4e-7 m at the measured order 3), so its true
-    # error is at least 1.77e-5 m. Now n = 24 is not enough and the selector says so.
+    # error is at least 1.77e-5 m. Now n = 24 is not enough: the ladder goes on to n = 32
+    # (estimated 7.2e-6 m, 7.6e-6 m from n = 80), or, were that short, says so.
     scene = load_scene(HEAVY)
     tolerance = 1.7e-5
     reference = _reference(scene, 80)
     try:
         answer = select_maneuver(scene, SLEW, "foam", 30.0, tolerance, kind="torque-slew")
     except SelectionError as exc:
-        assert "n = 24 modes leave the tip" in str(exc)
+        assert "n = 40 modes leave the tip" in str(exc)
         return
     true = float(np.max(np.abs(np.asarray(answer.value["tip_deflection_m"]) - reference)))
     assert not answer.met or true + 4e-7 <= tolerance

@@ -24,14 +24,17 @@ from compare.selection.spectral import SAFETY
 __all__ = ["select_maneuver", "integrator_rtol", "MAX_MANEUVER_MODES", "richer_modes",
            "DIVERGENCE_TIME_RTOL", "SAMPLES"]
 
-MAX_MANEUVER_MODES = 24
-"""Largest n flown (its richer check has 30 modes)."""
+MAX_MANEUVER_MODES = 40
+"""Largest n flown (its richer check has 50 modes). Above the paper's few modes the
+exponential integrator flies them at a cost set by accuracy, not by the fastest mode: the
+full model at n = 40 and 50 costs 0.8 and 1.2 s a run at the selector's rtol 1e-10 on the
+paper's slew; a tip body's algebraic convergence is what needs them."""
 
 DIVERGENCE_TIME_RTOL = 0.01
 """A diverging run is answered by its divergence time, to this relative tolerance."""
 
 SAMPLES = 1001
-_LADDER = (2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24)
+_LADDER = (2, 3, 4, 5, 6, 7, 8, 10, 12, 14, 16, 20, 24, 32, 40)
 
 
 def richer_modes(n: int) -> int:
@@ -151,7 +154,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
     Raises
     ------
     SelectionError
-        When n = 24 does not meet the tolerance, or a run fails.
+        When n = MAX_MANEUVER_MODES does not meet the tolerance, or a run fails.
     amm.simulation.StepBudgetError
         When a run would need more steps than its budget (refused before it starts).
     """
