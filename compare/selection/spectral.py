@@ -245,8 +245,8 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
             if hub == "free" and use_full:
                 reasons.append("fe: the free hub on the mesh route is the simplified model's "
                                "only (the full one: --method amm)")
-            elif hub == "free" and free_hub_refusal(scene, plane) is not None:
-                reasons.append(f"fe: {free_hub_refusal(scene, plane)}")
+            elif hub == "free" and (refusal := free_hub_refusal(scene, plane)) is not None:
+                reasons.append(f"fe: {refusal}")
             elif use_full and not fe_supports_full():
                 reasons.append("fe: no full (axial) finite-element model yet")
             else:
