@@ -15,7 +15,8 @@ from compare.errors import NumericalFailure, UsageError
 __all__ = ["EXIT_FAILURE", "EXIT_USAGE", "EXIT_INTERRUPT", "EXIT_INTERRUPTED", "UsageError",
            "NumericalFailure", "RunFailure",
            "Parser", "scene_of", "only_for", "default", "check_size", "real", "MAX_MODES",
-           "MAX_FE_COUNT", "MAX_POINTS", "MAX_SAMPLES", "check_route_sizes", "full_option"]
+           "MAX_FE_COUNT", "MAX_POINTS", "MAX_SAMPLES", "check_route_sizes", "check_amm_count",
+           "full_option"]
 
 EXIT_FAILURE = 1  # a computation that failed numerically (not a refused request)
 EXIT_USAGE = 2
@@ -23,9 +24,10 @@ EXIT_INTERRUPT = EXIT_INTERRUPTED = 130  # Ctrl-C, as shells report SIGINT
 
 # argparse takes "-inf", "-1e5" or "-nan" for options because its own pattern only knows
 # "-12" and "-1.5"; every float() spelling counts as a value here (flexsat has no option
-# that looks like a number, so nothing is lost)
-_NEGATIVE_NUMBER = re.compile(
-    r"^-(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)$", re.IGNORECASE)
+# that looks like a number, so nothing is lost), and so does a list or range that starts
+# with one ("--speeds -2:2:5", "--speeds -2,2": else "expected one argument")
+_NUMBER = r"(\d+\.?\d*(e[-+]?\d+)?|\.\d+(e[-+]?\d+)?|inf|infinity|nan)"
+_NEGATIVE_NUMBER = re.compile(rf"^-{_NUMBER}([,:][-+]?{_NUMBER})*$", re.IGNORECASE)
 
 
 class RunFailure(NumericalFailure):
@@ -74,6 +76,8 @@ def scene_of(args: argparse.Namespace):
     gives no axial stiffness is refused here, for every command alike."""
     from compare.scenes.beam_scene import PAPER_SCENE, load_scene
 
+    if args.scene == "":  # not the paper's satellite in silence: the user named a file
+        raise UsageError("flexsat: error: --scene needs a file name, got ''")
     scene = load_scene(args.scene) if args.scene else PAPER_SCENE
     if getattr(args, "full", False) and not scene.axial_known:
         raise UsageError(f"flexsat: error: --full needs the beam's axial stiffness, which "
@@ -149,5 +153,21 @@ def check_route_sizes(args: argparse.Namespace) -> None:
     check_size("--modes", getattr(args, "modes", None), 1, MAX_MODES)
     if getattr(args, "method", "fe") == "fe":
         check_size("--count", getattr(args, "count", None), 1, MAX_FE_COUNT)
-    elif getattr(args, "count", None) is not None and args.count < 1:
-        raise UsageError(f"--count must be >= 1, got {args.count}")
+    elif getattr(args, "count", None) is not None:
+        check_amm_count(args.count, getattr(args, "modes", None) is not None)
+
+
+def check_amm_count(count: int, explicit_modes: bool, flag: str = "--count") -> None:
+    """Bound an assumed-mode ``--count``: the selection climbs to n = 32 from n = count (a
+    larger count was "no model meets rtol: n = 32 does not reach", as if it were the
+    tolerance); an explicit basis of N modes holds at most 2N elastic modes."""
+    from compare.selection.spectral import EXPLICIT_MODES
+    from compare.selection.spectral import MAX_MODES as SELECTED_MODES
+
+    if count < 1:
+        raise UsageError(f"{flag} must be >= 1, got {count}")
+    if not explicit_modes and count > SELECTED_MODES:
+        raise UsageError(f"{flag} must be in [1, {SELECTED_MODES}] when the assumed modes are "
+                         f"chosen (at most n = {SELECTED_MODES}); for more give --modes N "
+                         f"(up to {EXPLICIT_MODES}), got {count}")
+    check_size(flag, count, 1, 2 * EXPLICIT_MODES)

@@ -31,6 +31,10 @@ else:  # pragma: no cover - Python 3.10
 
 __all__ = ["load_case", "parse_case", "RTOL_RANGE"]
 
+MAX_SCENE_BYTES = 64 * 2**20
+"""Largest scene file read (64 MiB): a long ``[[beam.sections]]`` table is well below it, and
+an endless stream (``--scene /dev/zero``) is refused instead of filling the memory."""
+
 RTOL_RANGE = (1e-12, 0.1)
 """Relative tolerances accepted: below 1e-12 double-precision eigenvalues cannot deliver it."""
 
@@ -47,7 +51,7 @@ def number(table: dict, key: str, where: str, *, low: float | None = None,
     value = table[key]
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise SceneError(f"{where} {key} must be a number, got {type(value).__name__} {value!r}")
-    value = float(value)
+    value = as_float(value)
     if not math.isfinite(value):
         raise SceneError(f"{where} {key} must be finite, got {value!r}")
     if low is not None and (value < low or (strict and value == low)):
@@ -56,6 +60,15 @@ def number(table: dict, key: str, where: str, *, low: float | None = None,
     if high is not None and value > high:
         raise SceneError(f"{where} {key} must be <= {high:g}, got {value!r}")
     return value
+
+
+def as_float(value: int | float) -> float:
+    """``float(value)``, infinity for an integer beyond the float range (TOML integers are
+    unbounded: ``length = 1`` followed by 400 digits must be refused as not finite)."""
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf if value > 0 else -math.inf
 
 
 def table_of(data: dict, name: str, allowed: tuple[str, ...], where: str) -> dict:
@@ -98,11 +111,17 @@ def load_case(path: str | Path) -> Case:
     source = str(path)
     try:
         with open(path, "rb") as handle:
-            data = tomllib.load(handle)
+            raw = handle.read(MAX_SCENE_BYTES + 1)
+        if len(raw) > MAX_SCENE_BYTES:
+            raise SceneError(f"{source}: larger than {MAX_SCENE_BYTES // 2**20} MiB, "
+                             "too large for a scene file")
+        data = tomllib.loads(raw.decode())
     except OSError as exc:
         raise SceneError(f"{source}: cannot read scene file ({exc.strerror})") from None
     except tomllib.TOMLDecodeError as exc:
         raise SceneError(f"{source}: not valid TOML ({exc})") from None
+    except RecursionError:  # tomllib recurses per nesting level of arrays and tables
+        raise SceneError(f"{source}: not valid TOML (nested too deeply)") from None
     except UnicodeDecodeError as exc:
         raise SceneError(f"{source}: not UTF-8 text (byte {exc.start}); scene files are TOML, "
                          "which is UTF-8") from None
@@ -180,7 +199,7 @@ def _scene(data: dict, hub: dict, source: str) -> Scene:
     if "inertia" in hub:
         inertia = hub["inertia"]
         if (isinstance(inertia, bool) or not isinstance(inertia, (int, float))
-                or not (math.isfinite(inertia) and inertia > 0)):
+                or not (math.isfinite(as_float(inertia)) and inertia > 0)):
             raise SceneError(f"{source}: [hub] inertia must be finite and > 0, got {inertia!r}")
         values["hub_inertia"] = float(inertia)
     if "plane" in beam:
