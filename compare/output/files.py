@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import hashlib
 import json
 import math
 import os
@@ -28,7 +29,8 @@ from compare.errors import NumericalFailure, UsageError
 from compare.held_signals import raise_if_terminated
 from compare.output.provenance import provenance
 
-__all__ = ["to_json", "atomic_path", "atomic_paths", "check_destinations", "write_csv",
+__all__ = ["to_json", "atomic_path", "atomic_paths", "check_destinations", "check_suffix",
+           "write_csv",
            "frequency_table", "remove_stale", "process_alive"]
 
 _TMP_TAG = "flexsat-tmp"
@@ -58,14 +60,29 @@ def process_alive(pid: int) -> bool:
     return True
 
 
+_STEM_CHARS = 120
+"""Longest target name kept whole in a temporary name: with the dot, tag, process id, token
+and suffix the temporary name stays within the 255 bytes of a file name."""
+
+
+def temp_stem(name: str) -> str:
+    """``name``, or for a long one its head and a hash of the whole (unique per name)."""
+    raw = os.fsencode(name)  # bytes, as the file system counts them (and undecodable ones)
+    if len(raw) <= _STEM_CHARS:
+        return name
+    return os.fsdecode(raw[:_STEM_CHARS - 17]) + "~" + hashlib.sha1(raw).hexdigest()[:16]
+
+
 def temp_name(name: str, kind: str = _TMP_TAG, suffix: str = "") -> str:
     """A hidden sibling name that says which process made it."""
-    return f".{name}.{kind}-{os.getpid()}-{secrets.token_hex(4)}{suffix}"
+    suffix = suffix if len(os.fsencode(suffix)) <= 16 else ""  # a writer may pick its format by it
+    return f".{temp_stem(name)}.{kind}-{os.getpid()}-{secrets.token_hex(4)}{suffix}"
 
 
 def remove_stale(directory: Path, name: str, kind: str = _TMP_TAG) -> list[Path]:
     """Remove ``name``'s temporary siblings whose process is gone; return what was removed."""
-    pattern = re.compile(rf"^\.{re.escape(name)}\.{re.escape(kind)}-(\d+)-[0-9a-f]{{8}}")
+    pattern = re.compile(rf"^\.{re.escape(temp_stem(name))}\.{re.escape(kind)}-(\d+)-"
+                         r"[0-9a-f]{8}")
     removed = []
     try:
         entries = list(os.scandir(directory))
@@ -89,7 +106,7 @@ def _kind(path: Path) -> str | None:
     """``None`` (absent), ``file``, ``direct`` (char device, FIFO), ``folder`` or ``other``."""
     try:
         mode = os.stat(path).st_mode
-    except FileNotFoundError:
+    except (FileNotFoundError, NotADirectoryError):  # absent, or under a file (x.txt/y)
         return None
     if stat.S_ISREG(mode):
         return "file"
@@ -147,11 +164,24 @@ def check_destinations(destinations: Mapping[str, str | os.PathLike | None]) -> 
             continue
         parent = os.path.dirname(real) or "."
         if not os.path.isdir(parent):
-            raise UsageError(f"{flag}: output folder {os.path.dirname(str(path))!r} "
-                             "does not exist")
+            if os.path.islink(path):  # the user's folder exists: the link's target's does not
+                raise UsageError(f"{flag} {str(path)!r} is a symbolic link to {real!r}, "
+                                 "whose folder does not exist")
+            what = "is not a folder" if os.path.lexists(parent) else "does not exist"
+            raise UsageError(f"{flag}: output folder {os.path.dirname(str(path))!r} {what}")
         if not os.access(parent, os.W_OK | os.X_OK):
             raise UsageError(f"{flag}: output folder {os.path.dirname(str(path)) or '.'!r} "
                              "is not writable")
+
+
+def check_suffix(flag: str, path: str | os.PathLike | None, suffix: str) -> None:
+    """Refuse a file name whose extension promises another format than the one written
+    (``--plot c.pdf`` would be a PNG named .pdf); a device or FIFO takes any name."""
+    if path is None or str(path) == "" or _written_directly(path):
+        return
+    if not str(path).lower().endswith(suffix):
+        raise UsageError(f"{flag} must name a {suffix} file (the format written), "
+                         f"got {str(path)!r}")
 
 
 class _Staged:
@@ -224,7 +254,10 @@ def atomic_paths(paths: Sequence[str | os.PathLike]) -> Iterator[list[Path]]:
     staged: list[_Staged] = []
     try:
         for path in paths:
-            staged.append(_Staged(path))
+            try:
+                staged.append(_Staged(path))
+            except OSError as exc:  # the temporary file could not be made: name the user's
+                raise OSError(exc.errno, exc.strerror or str(exc), str(path)) from None
         yield [s.tmp for s in staged]
         for s in staged:
             s.finish()
@@ -257,7 +290,7 @@ def write_csv(path: str | os.PathLike, header: Sequence[str],
               rows: Sequence[Sequence[float | str | None]]) -> None:
     """Write a CSV file atomically; ``None`` becomes an empty field, never the text "nan"."""
     check_finite_rows(path, rows)
-    with atomic_path(path) as tmp, open(tmp, "w", newline="") as handle:
+    with atomic_path(path) as tmp, open(tmp, "w", newline="", encoding="utf-8") as handle:
         writer = csv.writer(handle)
         writer.writerow(header)
         writer.writerows([["" if v is None else v for v in row] for row in rows])

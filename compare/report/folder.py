@@ -23,7 +23,7 @@ from pathlib import Path
 
 from compare.errors import UsageError
 from compare.held_signals import raise_if_terminated
-from compare.output.files import process_alive, remove_stale, temp_name
+from compare.output.files import process_alive, remove_stale, temp_name, temp_stem
 
 __all__ = ["MANIFEST", "prepare_target", "new_build_folder", "write_manifest", "swap_in"]
 
@@ -86,7 +86,7 @@ def _vanished(folder: Path, entry: str) -> bool:
 
 def _restore_or_remove_old(parent: Path, name: str, target: Path) -> None:
     """A killed swap may have left the previous report aside: put it back, or remove it."""
-    pattern = re.compile(rf"^\.{re.escape(name)}\.{_OLD}-(\d+)-[0-9a-f]{{8}}$")
+    pattern = re.compile(rf"^\.{re.escape(temp_stem(name))}\.{_OLD}-(\d+)-[0-9a-f]{{8}}$")
     for entry in sorted(os.scandir(parent), key=lambda e: e.name):
         match = pattern.match(entry.name)
         if match is None or process_alive(int(match.group(1))):
