@@ -25,13 +25,14 @@ MIN_SAMPLES = 400  # trajectories are written at no fewer dense-output samples
 def _simulate(args: argparse.Namespace) -> str:
     from amm.maneuvers import SpinUp, TorqueSlew
     from amm.simulation import DEFAULT_MAX_STEPS, StepBudgetError
-    from compare.output.files import atomic_paths, check_destinations, to_json
+    from compare.output.files import atomic_paths, check_destinations, check_suffix, to_json
     from compare.routes import maneuver_runs
     from compare.scenes.beam_scene import amm_satellite
     from compare.scenes.scales import check_spin
     from compare.selection import commands
 
     check_destinations({"--csv": args.csv, "--plot": args.plot})
+    check_suffix("--plot", args.plot, ".png")
     check_size("--samples", args.samples, MIN_SAMPLES, MAX_SAMPLES, " (memory)")
     check_size("--modes", args.modes, 1, MAX_MODES)
     scene = scene_of(args)

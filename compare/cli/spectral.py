@@ -154,6 +154,12 @@ def _campbell_speeds(args: argparse.Namespace):
     return np.linspace(0.0, args.omega_max * factor, args.points)
 
 
+MAX_PER_REV = 1000
+"""Highest per-rev order: a kP line meets a mode of frequency ω at Ω = ω/k, and the crossing
+speed is root-found to 1e-10 of the sweep's top speed, so an order of 1e9 or more gave a
+crossing at "0 rad/s, 0 Hz" (or a math error) instead of one at ω/k."""
+
+
 def _orders(text: str | None) -> tuple[int, ...]:
     if text is None:
         return ()
@@ -161,22 +167,23 @@ def _orders(text: str | None) -> tuple[int, ...]:
         orders = tuple(int(v) for v in text.split(",") if v.strip())
     except ValueError:
         orders = ()
-    if not orders or any(k < 1 for k in orders):
+    if not orders or any(not 1 <= k <= MAX_PER_REV for k in orders):
         raise UsageError("flexsat: error: --per-rev must be a comma-separated list of "
-                         f"integers >= 1 (e.g. 1,2,3), got {text!r}")
+                         f"integers in [1, {MAX_PER_REV}] (e.g. 1,2,3), got {text!r}")
     return orders
 
 
 def _campbell(args: argparse.Namespace) -> str:
     import numpy as np
 
-    from compare.output.files import atomic_paths, check_destinations, write_csv
+    from compare.output.files import atomic_paths, check_destinations, check_suffix, write_csv
     from compare.scenes.beam_scene import amm_satellite, fe_beam
     from compare.selection import commands
     from compare.selection.records import SelectionError
     from compare.studies import campbell as study
 
     check_destinations({"--plot": args.plot, "--csv": args.csv})
+    check_suffix("--plot", args.plot, ".png")
     check_route_sizes(args)
     if args.compare:  # both routes run: both bounds apply
         check_size("--count", args.count, 1, MAX_FE_COUNT)

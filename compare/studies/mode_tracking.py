@@ -99,7 +99,8 @@ def _quadratic_root(u: np.ndarray, g: np.ndarray, low: float, high: float,
     roots = roots[(roots >= low - 1e-12 * span) & (roots <= high + 1e-12 * span)]
     if roots.size == 0:
         return None
-    return float(roots[np.argmin(np.abs(roots - guess))])
+    # the window lets in a root 1e-12 span outside: at low = 0 it is a negative Ω²
+    return float(np.clip(roots[np.argmin(np.abs(roots - guess))], low, high))
 
 
 _ROOT_XTOL = 1e-10
