@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path
 
 from compare.cli.common import UsageError
@@ -40,6 +41,13 @@ def _owned(directory: Path) -> set[str]:
     return set(data.get("files", [])) | {SUMMARY}
 
 
+def _check_writable(folder: Path, directory: Path) -> None:
+    """Refuse before anything is computed a folder the result files cannot be written in."""
+    if not os.access(folder, os.W_OK | os.X_OK):
+        raise UsageError(f"flexsat: error: --out {directory}: folder {str(folder)!r} is not "
+                         "writable")
+
+
 def _check_out(directory: Path, names: list[str], default: bool) -> None:
     if directory.exists() and not directory.is_dir():
         raise UsageError(f"flexsat: error: --out {directory} exists and is not a folder")
@@ -47,10 +55,13 @@ def _check_out(directory: Path, names: list[str], default: bool) -> None:
         # the documented default runs/<scene> may create runs/; a folder the user names must
         # have a parent already (a typo should not create a tree)
         if default and not directory.parent.exists():
+            _check_writable(directory.parent.parent, directory)
             return
         if not directory.parent.is_dir():
             raise UsageError(f"flexsat: error: --out {directory}: parent folder does not exist")
+        _check_writable(directory.parent, directory)
         return
+    _check_writable(directory, directory)
     owned = _owned(directory)
     for name in names + [SUMMARY]:
         if (directory / name).exists() and name not in owned:
@@ -71,6 +82,10 @@ def _run(args: argparse.Namespace) -> Outcome:
     stem = Path(args.scene).stem
     out = Path(args.out) if args.out else Path("runs") / stem
     names = [f"{a.name}.json" for a in case.analyses]
+    if SUMMARY in names:  # its result would be written, then replaced by the summary
+        row = names.index(SUMMARY) + 1
+        raise UsageError(f"flexsat: error: {case.source}: [[analysis]] {row} name 'summary' "
+                         f"is taken by the run's {SUMMARY}; choose another name")
     _check_out(out, names, default=args.out is None)
     results = run_case(case)
     title = f"{stem}: {len(results)} analyses"
@@ -96,22 +111,22 @@ def _run(args: argparse.Namespace) -> Outcome:
 def _validate(args: argparse.Namespace) -> str:
     from dataclasses import asdict
 
-    from compare.output.files import atomic_path, to_json
+    from compare.output.files import atomic_path, check_destinations, to_json
     from compare.selection.validation import (
         validate_selection,
         validation_markdown,
         validation_summary,
     )
 
-    if args.out and not args.out.endswith(".md"):
+    if args.out is not None and not args.out.endswith(".md"):
         raise UsageError(f"flexsat: error: --out must name a .md file, got {args.out!r}")
-    if args.out and not Path(args.out).resolve().parent.is_dir():
-        raise UsageError(f"flexsat: error: --out {args.out}: folder does not exist")
+    # before the minutes of validation: a folder, an unwritable or missing folder
+    check_destinations({"--out": args.out})
     rows = validate_selection(quick=args.quick)
     text = validation_markdown(rows)
     if args.out:
         with atomic_path(args.out) as tmp:
-            tmp.write_text("# Model selection: validation\n\n" + text + "\n")
+            tmp.write_text("# Model selection: validation\n\n" + text + "\n", encoding="utf-8")
     if args.json:
         return to_json({"summary": validation_summary(rows),
                         "rows": [asdict(r) for r in rows]})
