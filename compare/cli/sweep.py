@@ -5,7 +5,14 @@ from __future__ import annotations
 import argparse
 import os
 
-from compare.cli.common import RunFailure, UsageError, full_option
+from compare.cli.common import (
+    MAX_FE_COUNT,
+    RunFailure,
+    UsageError,
+    check_amm_count,
+    check_size,
+    full_option,
+)
 
 __all__ = ["register"]
 
@@ -37,6 +44,31 @@ def _check_spins(kind: str, cases) -> None:
             continue  # a structure out of its range: that case is recorded as an error
 
 
+def _check_out(out: str) -> None:
+    """Refuse an output folder the sweep cannot write, or one holding a table, summary or
+    journal no sweep wrote (it would be replaced, or appended to)."""
+    from compare.sweeps.journal import JOURNAL_NAME, is_sweep_journal
+    from compare.sweeps.runner import RESULTS_NAME, SUMMARY_NAME
+
+    folder = out if os.path.isdir(out) else os.path.dirname(out) or "."
+    if os.path.isdir(folder) and not os.access(folder, os.W_OK | os.X_OK):
+        raise UsageError(f"flexsat: error: --out {out!r}: folder {folder!r} is not writable")
+    if not os.path.isdir(out):
+        return
+    journal = os.path.join(out, JOURNAL_NAME)
+    if os.path.lexists(journal):
+        if not is_sweep_journal(journal):
+            raise UsageError(f"flexsat: error: --out {out!r} holds {JOURNAL_NAME}, which is not "
+                             "a flexsat sweep journal; refusing to append to it (name an "
+                             "empty or new folder, or a previous sweep's)")
+        return
+    for name in (RESULTS_NAME, SUMMARY_NAME):
+        if os.path.lexists(os.path.join(out, name)):
+            raise UsageError(f"flexsat: error: --out {out!r} holds {name}, which no flexsat "
+                             f"sweep wrote (there is no {JOURNAL_NAME} beside it); refusing "
+                             "to replace it (name an empty or new folder)")
+
+
 def _sweep(args: argparse.Namespace) -> str:
     from compare.cli.common import scene_of
     from compare.sweeps.grid import parse_parameter
@@ -50,6 +82,12 @@ def _sweep(args: argparse.Namespace) -> str:
             raise UsageError("flexsat: error: --model natural applies to --kind frequencies only")
     if args.count < 1:
         raise UsageError(f"flexsat: error: --count must be >= 1, got {args.count}")
+    if kind == "frequencies":  # as `flexsat frequencies` bounds it, not one error per case
+        if args.method == "fe":
+            check_size("--count", args.count, 1, MAX_FE_COUNT)
+        else:
+            check_amm_count(args.count, any(p.partition("=")[0].strip() == "modes"
+                                            for p in args.param))
     if args.workers is not None and args.workers < 1:
         raise UsageError(f"flexsat: error: --workers must be >= 1, got {args.workers}")
     if args.scheduler and args.workers is not None:
@@ -85,6 +123,7 @@ def _sweep(args: argparse.Namespace) -> str:
     _check_spins(kind, cases)
     if os.path.lexists(args.out) and not os.path.isdir(args.out):
         raise UsageError(f"flexsat: error: --out {args.out!r} exists and is not a folder")
+    _check_out(args.out)
     summary = run_sweep(spec, args.out, workers=args.workers, scheduler=args.scheduler,
                         retry_failed=args.retry_failed).payload
     statuses = ", ".join(f"{n} {s}" for s, n in sorted(summary["statuses"].items()))

@@ -74,14 +74,16 @@ def run_processes(cases: list[Case], workers: int) -> Iterator[list[dict]]:
     """
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else None
     context = multiprocessing.get_context(method)
-    with ProcessPoolExecutor(workers, mp_context=context, initializer=_one_blas_thread) as pool:
+    tasks = chunks(cases, workers)
+    # a forking pool starts all its workers at once: none beyond the tasks there are
+    with ProcessPoolExecutor(max(1, min(workers, len(tasks))), mp_context=context,
+                             initializer=_one_blas_thread) as pool:
         # a signal arriving while the workers are forked is recorded and delivered after, in
         # this try (compare.held_signals: raised inside an at-fork callback it was ignored)
         held = HeldSignals()
         try:
             with held:  # the workers are forked on the first submissions
-                futures = {pool.submit(run_cases, task): task
-                           for task in chunks(cases, workers)}
+                futures = {pool.submit(run_cases, task): task for task in tasks}
             held.deliver()
             for future in as_completed(futures):
                 yield _records(future, futures[future])

@@ -10,7 +10,7 @@ import json
 import os
 from pathlib import Path
 
-__all__ = ["JOURNAL_NAME", "read_journal", "Journal"]
+__all__ = ["JOURNAL_NAME", "read_journal", "Journal", "is_sweep_journal"]
 
 JOURNAL_NAME = "journal.jsonl"
 
@@ -30,6 +30,17 @@ def read_journal(directory: Path) -> dict[str, dict]:
             if isinstance(record, dict) and isinstance(record.get("key"), str):
                 records[record["key"]] = record
     return records
+
+
+def is_sweep_journal(path: Path) -> bool:
+    """Whether ``path`` is empty or holds a sweep's record (every record starts ``{"key": "``,
+    a torn one too): a file of the user's that only has the name must not be appended to."""
+    try:
+        with open(path, encoding="utf-8") as handle:
+            lines = [line for line in handle if line.strip()]
+    except (OSError, UnicodeDecodeError):
+        return False
+    return not lines or any(line.startswith('{"key": "') for line in lines)
 
 
 class Journal:

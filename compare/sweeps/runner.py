@@ -21,12 +21,16 @@ from compare.sweeps.cases import Case, make_case
 from compare.sweeps.grid import Parameter, case_defaults, grid
 from compare.sweeps.journal import JOURNAL_NAME, Journal, read_journal
 
-__all__ = ["SweepSpec", "SweepSummary", "plan", "run_sweep", "RESULTS_NAME", "SUMMARY_NAME"]
+__all__ = ["SweepSpec", "SweepSummary", "plan", "run_sweep", "RESULTS_NAME", "SUMMARY_NAME",
+           "WORKERS_PER_PROCESSOR"]
 
 RESULTS_NAME = "results.csv"
 NOT_MET_LISTED = 100
 """Case indices listed in ``summary.json`` → ``not_met_cases`` (the count is always whole)."""
 SUMMARY_NAME = "summary.json"
+WORKERS_PER_PROCESSOR = 4
+"""Most worker processes per processor a local sweep starts: the cases are CPU-bound, so
+more only share the same cores."""
 
 
 @dataclass(frozen=True)
@@ -173,6 +177,12 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
         workers = backends.default_workers()
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"--workers must be an integer >= 1, got {workers!r}")
+    most = WORKERS_PER_PROCESSOR * backends.default_workers()
+    if workers > most:
+        # a forking pool starts every worker at once: --workers 1000000 forked until the
+        # machine ran out of processes
+        raise ValueError(f"--workers must be in [1, {most}] ({WORKERS_PER_PROCESSOR} per "
+                         f"processor this process may use), got {workers}")
     cases = plan(spec)
     out = Path(out_dir)
     if not out.parent.is_dir():
