@@ -122,11 +122,29 @@ def _raised_by_numerics(exc: BaseException) -> bool:
     return module.split(".")[0] in _NUMERICAL_PACKAGES
 
 
+@contextlib.contextmanager
+def _printable_stdout() -> Iterator[None]:
+    """Escape what stdout's encoding cannot show (Ω, λ, γ in an ASCII or Latin-1 locale)
+    instead of failing after the work is done and its files are written."""
+    stream = sys.stdout
+    errors = getattr(stream, "errors", None)
+    try:
+        stream.reconfigure(errors="backslashreplace")
+    except (AttributeError, ValueError, OSError):  # not a text file (closed, replaced)
+        yield
+        return
+    try:
+        yield
+    finally:
+        with contextlib.suppress(AttributeError, ValueError, OSError):
+            stream.reconfigure(errors=errors)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Run ``flexsat``; returns the exit code (0, 1, 2, 130 or 143)."""
     debug = os.environ.get("FLEXSAT_DEBUG") == "1"
     try:
-        with _sigterm_cleans_up(), np.errstate(all="ignore"):
+        with _sigterm_cleans_up(), np.errstate(all="ignore"), _printable_stdout():
             args = build_parser().parse_args(argv)
             output = args.run(args)
             raise_if_terminated()  # a SIGTERM whose exception a finalizer swallowed

@@ -65,7 +65,7 @@ def _bench(args: argparse.Namespace) -> str:
         text = maneuver_bench.bench_markdown()
     if args.out:
         with atomic_path(args.out) as tmp:
-            tmp.write_text(text + "\n")
+            tmp.write_text(text + "\n", encoding="utf-8")
         return f"wrote {args.out}"
     return text
 

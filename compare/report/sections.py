@@ -146,7 +146,7 @@ def _speed_rows(study: ConvergenceStudy) -> list[list[str]]:
 
 def write_csv(path: Path, header, rows: list[list[str]]) -> None:
     """A plain CSV file (the values are already formatted)."""
-    with open(path, "w", newline="") as handle:
+    with open(path, "w", newline="", encoding="utf-8") as handle:
         handle.write(",".join(header) + "\n")
         handle.writelines(",".join(row) + "\n" for row in rows)
 

@@ -159,7 +159,7 @@ def write_report(out_dir: str | os.PathLike, quick: bool = False,
                       "plant", "models"):
             text += lines[block]
         text += md.run_section(run)
-        (tmp / "REPORT.md").write_text("\n".join(text))
+        (tmp / "REPORT.md").write_text("\n".join(text), encoding="utf-8")
         bar("REPORT.md")
         written = write_manifest(tmp)
         swap_in(tmp, target, str(out_dir))
