@@ -349,3 +349,18 @@ raise SystemExit(main(["bench", "--out", "b.md"]))
     assert done.returncode == 0, done.stderr
     assert (tmp_path / "t.csv").read_bytes() == "Ω\r\nγ\r\n".encode()
     assert (tmp_path / "b.md").read_bytes() == "| Ω | λ |\n".encode()
+
+
+def test_simulate_without_a_plot_does_not_load_matplotlib(tmp_path):
+    # matplotlib was imported by every `simulate`; with a home folder it cannot write, its
+    # "created a temporary cache directory" warning reached stderr of a run that plots nothing
+    import subprocess
+    import sys
+
+    script = ("import sys\nfrom compare.cli import main\n"
+              "code = main(['simulate', 'slew', '--model', 'foam', '--t-end', '1', "
+              "'--modes', '2', '--json'])\n"
+              "print(code, 'matplotlib' in sys.modules)")
+    done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
+                          text=True, timeout=120)
+    assert done.stdout.strip().splitlines()[-1] == "0 False", done.stderr

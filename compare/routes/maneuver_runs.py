@@ -3,16 +3,18 @@
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 import numpy as np
-from matplotlib.figure import Figure
 
 import amm
 from amm.maneuvers import SpinUp, TorqueSlew
 from amm.runs import SMALL_DEFLECTION_LIMIT
 from amm.simulation import Trajectory, simulate
 from compare.output.files import write_csv
-from compare.output.plots import save_figure
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 __all__ = ["run", "trajectory_rows", "response_figure", "write_trajectory_csv",
            "deflection_warnings", "SMALL_DEFLECTION_LIMIT"]
@@ -114,6 +116,10 @@ def _label(trajectory: Trajectory) -> str:
 
 def response_figure(trajectories: list[Trajectory], title: str) -> Figure:
     """Tip deflection against time (paper Figs. 3–5) and the phase plane θ–θ̇ (Fig. 6)."""
+    # matplotlib only when a plot is asked for: `simulate` without --plot does not pay its
+    # import, nor print its warning when the home folder's cache cannot be written
+    from matplotlib.figure import Figure
+
     figure = Figure(figsize=(11, 4.2))
     tip_axes, phase_axes = figure.subplots(1, 2)
     for trajectory, style in zip(trajectories, ["-", "--", ":"], strict=False):
@@ -136,4 +142,6 @@ def response_figure(trajectories: list[Trajectory], title: str) -> Figure:
 def write_response_plot(path: str | os.PathLike, trajectories: list[Trajectory],
                         title: str) -> None:
     """Render :func:`response_figure` to PNG atomically."""
+    from compare.output.plots import save_figure
+
     save_figure(response_figure(trajectories, title), path)
