@@ -364,3 +364,21 @@ def test_simulate_without_a_plot_does_not_load_matplotlib(tmp_path):
     done = subprocess.run([sys.executable, "-c", script], cwd=tmp_path, capture_output=True,
                           text=True, timeout=120)
     assert done.stdout.strip().splitlines()[-1] == "0 False", done.stderr
+
+
+def test_a_journal_record_missing_fields_is_run_again(tmp_path, capsys):
+    # a line that parses but lacks "result" (or has a status that is not a word) ended in
+    # "internal error (KeyError: 'result')"
+    import json
+
+    out = tmp_path / "sw"
+    assert main([*SWEEP, "--out", str(out)]) == 0
+    journal = out / "journal.jsonl"
+    lines = [json.loads(line) for line in journal.read_text().splitlines()]
+    del lines[0]["result"]
+    lines[1]["status"] = 5
+    journal.write_text("".join(json.dumps(r) + "\n" for r in lines))
+    capsys.readouterr()
+    code, report, err = _run(capsys, [*SWEEP, "--out", str(out)])
+    assert code == 0, err
+    assert "ran 2, skipped 0 finished" in report

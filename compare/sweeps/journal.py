@@ -27,9 +27,17 @@ def read_journal(directory: Path) -> dict[str, dict]:
                 record = json.loads(line)
             except json.JSONDecodeError:
                 continue  # a line torn by an interruption: that case simply runs again
-            if isinstance(record, dict) and isinstance(record.get("key"), str):
+            if _whole(record):
                 records[record["key"]] = record
     return records
+
+
+def _whole(record: object) -> bool:
+    """Whether a parsed line has every field the table is built from (a line edited by hand
+    or cut at a point that still parses is not a finished case: it runs again)."""
+    return (isinstance(record, dict) and isinstance(record.get("key"), str)
+            and isinstance(record.get("status"), str) and isinstance(record.get("result"), dict)
+            and "note" in record and isinstance(record.get("wall_s"), (int, float)))
 
 
 def is_sweep_journal(path: Path) -> bool:
