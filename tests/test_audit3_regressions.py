@@ -382,3 +382,15 @@ def test_a_journal_record_missing_fields_is_run_again(tmp_path, capsys):
     code, report, err = _run(capsys, [*SWEEP, "--out", str(out)])
     assert code == 0, err
     assert "ran 2, skipped 0 finished" in report
+
+
+def test_run_refuses_a_summary_whose_file_list_is_not_one(tmp_path, capsys):
+    # '"files": 5' in the folder's summary.json ended in "internal error (TypeError: 'int'
+    # object is not iterable)"
+    scene = tmp_path / "s.toml"
+    scene.write_text(RUN_SCENE.format(name="a"))
+    out = tmp_path / "o"
+    out.mkdir()
+    (out / "summary.json").write_text('{"written_by": "flexsat run", "files": 5}')
+    _refused(capsys, ["run", str(scene), "--out", str(out)],
+             "refusing to overwrite summary.json, which flexsat run did not write")

@@ -38,7 +38,10 @@ def _owned(directory: Path) -> set[str]:
         return set()
     if not isinstance(data, dict) or data.get("written_by") != "flexsat run":
         return set()
-    return set(data.get("files", [])) | {SUMMARY}
+    files = data.get("files", [])
+    if not isinstance(files, list) or not all(isinstance(f, str) for f in files):
+        return set()  # not a summary flexsat wrote: nothing in the folder is ours
+    return set(files) | {SUMMARY}
 
 
 def _check_writable(folder: Path, directory: Path) -> None:
