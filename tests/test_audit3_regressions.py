@@ -394,3 +394,19 @@ def test_run_refuses_a_summary_whose_file_list_is_not_one(tmp_path, capsys):
     (out / "summary.json").write_text('{"written_by": "flexsat run", "files": 5}')
     _refused(capsys, ["run", str(scene), "--out", str(out)],
              "refusing to overwrite summary.json, which flexsat run did not write")
+
+
+def test_an_unreachable_scheduler_leaves_no_folder(tmp_path, capsys, monkeypatch):
+    # the refusal (exit 2) left the new --out folder behind with an empty journal.jsonl
+    from compare.sweeps import backends
+
+    def unreachable(cases, address):
+        raise ValueError(f"--scheduler {address}: cannot reach the Dask scheduler")
+        yield  # a generator, as the real one
+
+    monkeypatch.setattr(backends, "run_dask", unreachable)
+    out = tmp_path / "sw"
+    argv = [a for a in SWEEP if a not in ("--workers", "1")]
+    _refused(capsys, [*argv, "--out", str(out), "--scheduler", "tcp://127.0.0.1:1"],
+             "cannot reach the Dask scheduler")
+    assert not out.exists()

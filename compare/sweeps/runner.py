@@ -9,6 +9,7 @@ Layout of the output folder::
 
 from __future__ import annotations
 
+import contextlib
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -187,6 +188,7 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
     out = Path(out_dir)
     if not out.parent.is_dir():
         raise ValueError(f"--out: folder {str(out.parent)!r} does not exist")
+    created = not out.exists()
     out.mkdir(exist_ok=True)
     done = read_journal(out)
     wanted = {c.key for c in cases}
@@ -198,15 +200,24 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
     if pending and backend != "dask":
         _warm(spec)
     bar = ProgressBar(max(1, len(pending)), enabled=progress)
-    with Journal(out) as journal:
-        try:
-            for records in _execute(pending, backend, workers, scheduler):
-                for record in records:
-                    journal.append(record)
-                    done[record["key"]] = record
-                    bar(f"case {record['index']} {record['status']}")
-        finally:
-            bar.close()
+    journaled = 0
+    try:
+        with Journal(out) as journal:
+            try:
+                for records in _execute(pending, backend, workers, scheduler):
+                    for record in records:
+                        journal.append(record)
+                        journaled += 1
+                        done[record["key"]] = record
+                        bar(f"case {record['index']} {record['status']}")
+            finally:
+                bar.close()
+    except BaseException:
+        if created and not journaled:  # e.g. an unreachable scheduler: leave no empty folder
+            (out / JOURNAL_NAME).unlink(missing_ok=True)
+            with contextlib.suppress(OSError):
+                out.rmdir()
+        raise
     wall = time.perf_counter() - start
     records = [dict(done[c.key], index=c.index, varied=c.varied) for c in cases]
     _write_table(out / RESULTS_NAME, spec, records)
