@@ -410,3 +410,12 @@ def test_an_unreachable_scheduler_leaves_no_folder(tmp_path, capsys, monkeypatch
     _refused(capsys, [*argv, "--out", str(out), "--scheduler", "tcp://127.0.0.1:1"],
              "cannot reach the Dask scheduler")
     assert not out.exists()
+
+
+def test_run_refuses_an_analysis_name_too_long_for_a_file(tmp_path, capsys):
+    # a 300-letter name computed, then failed "File name too long" (exit 1), leaving --out
+    scene = tmp_path / "s.toml"
+    scene.write_text(RUN_SCENE.format(name="a" * 300))
+    out = tmp_path / "o"
+    _refused(capsys, ["run", str(scene), "--out", str(out)], "name must be at most 200 bytes")
+    assert not out.exists()

@@ -27,6 +27,8 @@ MAX_POINTS = 2001
 _RPM = 2 * math.pi / 60
 _MODELS = ("natural", "tlam", "foam")
 _COMMON = ("kind", "name")
+MAX_NAME_BYTES = 200
+"""Longest analysis name: ``flexsat run`` writes ``NAME.json``, and a file name has 255 bytes."""
 _SPECTRAL = ("planes", "count", "model", "rtol", "hub")
 _KEYS = {
     "frequencies": _COMMON + _SPECTRAL + ("speeds_rad_s", "speeds_rpm"),
@@ -50,6 +52,9 @@ def parse_analysis(table: dict, index: int, where: str, scene: Scene, rotation: 
     name = table.get("name", f"{index}-{kind}")
     if not isinstance(name, str) or not name or not all(c.isalnum() or c in "-_" for c in name):
         raise SceneError(f"{where} name must be letters, digits, '-' or '_', got {name!r}")
+    if len(name.encode()) > MAX_NAME_BYTES:  # `flexsat run` writes NAME.json
+        raise SceneError(f"{where} name must be at most {MAX_NAME_BYTES} bytes (it names a "
+                         f"file), got {len(name.encode())}")
 
     def tolerance(key: str, default: float, low: float, high: float) -> float:
         return number(table, key, where, low=low, high=high) if key in table else default
