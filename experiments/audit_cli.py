@@ -688,7 +688,7 @@ def signal_cases() -> list[Case]:
                                                       "omega=0:5:3000"],
              codes=(130,), sigint_after=4.0, after=resumes),
         Case("signals", "sweep processes, SIGINT", ["sweep", "--kind", "torque", "--param",
-                                                    "tau0=100:300:8", "--out", "sw",
+                                                    "tau0=100:300:40", "--out", "sw",
                                                     "--workers", "2"],
              codes=(130,), sigint_after=6.0, after=no_partial),
         Case("signals", "report, SIGINT", ["report", "--quick", "--out", "r"], codes=(130,),

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import errno
 import os
+import time
 from pathlib import Path
 
 import numpy as np
@@ -419,3 +420,40 @@ def test_run_refuses_an_analysis_name_too_long_for_a_file(tmp_path, capsys):
     out = tmp_path / "o"
     _refused(capsys, ["run", str(scene), "--out", str(out)], "name must be at most 200 bytes")
     assert not out.exists()
+
+
+def _a_long_task(cases):
+    time.sleep(30)
+    return []
+
+
+def test_an_interrupted_pool_ends_its_workers(monkeypatch):
+    # Ctrl-C printed "flexsat: interrupted", then the interpreter's exit waited 12-16 s for the
+    # workers to finish tasks no one would read (shutdown had forgotten them)
+    import multiprocessing
+    import signal
+
+    from compare.scenes.beam_scene import PAPER_SCENE
+    from compare.sweeps import backends
+    from compare.sweeps.grid import parse_parameter
+    from compare.sweeps.runner import SweepSpec, plan
+
+    monkeypatch.setattr(backends, "run_cases", _a_long_task)
+    cases = plan(SweepSpec("frequencies", (parse_parameter("omega=0,1", "frequencies"),),
+                           PAPER_SCENE))
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGALRM, interrupt)
+    signal.setitimer(signal.ITIMER_REAL, 1.0)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            list(backends.run_processes(cases, 2))
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+    deadline = time.perf_counter() + 5.0
+    while multiprocessing.active_children() and time.perf_counter() < deadline:
+        time.sleep(0.05)
+    assert multiprocessing.active_children() == []

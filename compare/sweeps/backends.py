@@ -6,6 +6,7 @@ caller journals them at once whatever the order.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import signal
 from collections.abc import Iterator
@@ -88,9 +89,22 @@ def run_processes(cases: list[Case], workers: int) -> Iterator[list[dict]]:
             for future in as_completed(futures):
                 yield _records(future, futures[future])
         except BaseException:
+            workers_running = _processes(pool)  # shutdown forgets them
             pool.shutdown(wait=False, cancel_futures=True)
+            for process in workers_running:
+                with contextlib.suppress(OSError, ValueError, AttributeError):
+                    process.terminate()
             held.deliver()
             raise
+
+
+def _processes(pool: ProcessPoolExecutor) -> list:
+    """The pool's worker processes (CPython's private pid -> Process map), to be ended on an
+    interruption: the interpreter's exit waits for the tasks they run (they ignore SIGINT, and
+    their SIGTERM is the default), so Ctrl-C printed 'interrupted' and the process lived on
+    12-16 s, its workers finishing maneuvers no one would read. Their cases are not journaled:
+    a rerun runs them."""
+    return list((getattr(pool, "_processes", None) or {}).values())
 
 
 def run_dask(cases: list[Case], address: str) -> Iterator[list[dict]]:
