@@ -44,7 +44,6 @@ def test_fe_plant_past_divergence_is_written_and_called_unstable(tmp_path, capsy
     (["--damping", "1"], "damping ratio must be in [0, 1), got 1.0"),
     (["--damping", "abc"], "--damping must be a number"),
     (["--elements", "10"], "--elements applies to --method fe only"),
-    (["--method", "fe", "--full"], "not available for the FE route"),
     (["--outputs", "tip_axial"], "needs the full model"),
 ])
 def test_linearize_refusals(tmp_path, capsys, argv, message):

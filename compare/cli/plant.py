@@ -35,8 +35,17 @@ def _summary(plant, path) -> str:
         freq = f"{f:12.6g}" if f is not None else f"{'divergent':>12}"
         error = f"{e:15.1e}" if e != float("inf") else f"{'unresolved':>15}"
         lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}  {error}")
-    gains = ", ".join(f"{k} {'unbounded' if v is None else f'{v:.6g}'}"
-                      for k, v in plant.dc_gain().items())
+    errors = plant.dc_gain_errors or {}
+
+    def gain(name, value):
+        if value is None:
+            return f"{name} unbounded"
+        if name in errors and errors[name] is None:
+            return f"{name} 0 (no elastic static response)"
+        note = f" (est. rel. error {errors[name]:.1e})" if errors.get(name) is not None else ""
+        return f"{name} {value:.6g}{note}"
+
+    gains = ", ".join(gain(k, v) for k, v in plant.dc_gain().items())
     lines.append(f"DC gain per N*m, rigid-body mode removed: {gains}")
     lines.append(f"wrote {path}")
     return "\n".join(lines)
@@ -87,7 +96,7 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "hub free, torque input")
     p.add_argument("--method", choices=["amm", "fe"], default="amm",
                    help="route: amm (assumed modes, default) or fe (finite elements reduced "
-                   "to their lowest free-hub modes)")
+                   "to their lowest free-hub modes; gyroscopic modes with --full)")
     p.add_argument("--scene", metavar="FILE.toml", help="scene file (default: the paper's "
                    "Table I); needs [hub] inertia")
     p.add_argument("--plane", choices=["in", "out"], help="bending plane, overrides the scene")
@@ -100,7 +109,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--elements", type=int, metavar="NE",
                    help="fe mesh size (default: converged to 1e-6 for the kept modes)")
     p.add_argument("--full", action="store_true",
-                   help="full model with the axial field and Coriolis coupling (amm)")
+                   help="full model with the axial field and Coriolis coupling")
     p.add_argument("--damping", metavar="Z",
                    help="modal damping ratio ζ in [0, 1): one value or one per mode, "
                    "comma-separated (default 0)")

@@ -51,6 +51,9 @@ def _metadata(plant: Plant) -> dict:
         "axial_field_effect_rel": plant.axial_field_effect,
         "rigid_inertia_kg_m2": plant.rigid_inertia_kg_m2,
         "dc_gain_rigid_mode_removed": plant.dc_gain(),
+        # null where not estimated (the assumed-mode and simplified FE plants), or for an
+        # output with no elastic static response
+        "dc_gain_errors_rel": plant.dc_gain_errors,
     }
 
 
@@ -99,6 +102,7 @@ def write_plant(plant: Plant, path: str | os.PathLike) -> Path:
             cells = {k: np.array(list(v), dtype=object) for k, v in names.items()}
             meta = _metadata(plant)
             meta.pop("dc_gain_rigid_mode_removed")
+            meta.pop("dc_gain_errors_rel")
             meta = {k: ("" if v is None else v) for k, v in meta.items()}
             meta["eigenvalue_errors_rel"] = list(plant.eigenvalue_errors)  # MATLAB has Inf
             with open(tmp, "wb") as handle:

@@ -123,6 +123,7 @@ class Plant:
     eigenvalue_errors: tuple[float, ...]
     accuracy: str
     axial_field_effect: float | None = None
+    dc_gain_errors: dict[str, float | None] | None = None
 
     @property
     def elastic_frequencies_hz(self) -> tuple[float | None, ...]:
@@ -473,7 +474,9 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
         modes at Ω0 (hub prescribed), at least 16 and at most 400 (then said in
         ``accuracy``; the estimates are that mesh's).
     full : bool
-        Reserved for the extensible FE model; only False is available today.
+        Full model (axial field, Coriolis coupling): truncated in its gyroscopic modes
+        (:mod:`compare.plant.fe_full_plant`; the default mesh converges the full model's
+        exponents instead).
 
     Returns
     -------
@@ -484,9 +487,8 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     from compare.plant.second_order import modal_state_space
 
     omega = _check_common(omega_rad_s, model)
-    if full is not False:
-        raise ValueError("full=True is not available for the FE route yet (use the amm "
-                         "route for the full model)")
+    if not isinstance(full, bool):
+        raise ValueError(f"full must be True or False, got {full!r}")
     if not (isinstance(hub_inertia_kg_m2, (int, float)) and math.isfinite(hub_inertia_kg_m2)
             and hub_inertia_kg_m2 > 0):
         raise ValueError(f"hub inertia must be finite and > 0 (kg·m²), got "
@@ -496,8 +498,8 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     names = check_outputs(outputs, full)
     capped = ""
     if elements is None:
-        wanted = max(16, fem_beam.choose_elements(beam, model, omega, int(modes), 1e-6)
-                     .elements)
+        chooser = fem_beam.choose_full_elements if full else fem_beam.choose_elements
+        wanted = max(16, chooser(beam, model, omega, int(modes), 1e-6).elements)
         # many modes want a finer mesh than the dense solve takes: the largest it takes
         # answers, estimated (refusing named an --elements the user never gave)
         if wanted > _MAX_DENSE_ELEMENTS:
@@ -509,6 +511,12 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
             not 1 <= elements <= _MAX_DENSE_ELEMENTS:
         raise ValueError(f"elements must be an integer in [1, {_MAX_DENSE_ELEMENTS}] for the "
                          f"dense free-hub solve, got {elements!r}")
+    if full:
+        from compare.plant.fe_full_plant import linearize_fe_full
+
+        return linearize_fe_full(beam, float(hub_inertia_kg_m2), omega, model,
+                                 modes=int(modes), elements=int(elements), capped=capped,
+                                 damping=damping, names=names)
     ops = fem_beam.assemble(beam, elements)
     system = fe_system(ops, float(hub_inertia_kg_m2), omega, model, names)
     space = modal_state_space(system, int(modes), check_damping(damping, int(modes)))
