@@ -15,7 +15,11 @@ alike). Expanded to second order about ``θ̇ = Ω``, the stretch ``u0`` with
 
 each beam's matrices counted twice (the beams deform anti-symmetrically). This is the FE
 counterpart of ``compare.plant.amm_route``'s system, derived and assembled apart from it; its
-undamped poles are those of the dense first-order matrix.
+undamped poles are those of the dense first-order matrix, its frequency response a dense
+solve per frequency. ``compare.plant.fe_full_route`` is the product code for the same
+expansion: the two share the algebra (and ``hub_coupling``/``beam_inertia``), not the
+assembly, the solvers or the realization, so the agreement checks those; the physics is
+checked against the assumed-mode plant and the Ω = 0 decoupling (tests/test_fe_full_plant.py).
 """
 
 from __future__ import annotations
@@ -27,9 +31,9 @@ from compare.plant.fe_route import beam_inertia, hub_coupling
 from fem_beam.full_forms import FullForms
 
 
-def full_free_hub_poles(beam: fem_beam.Beam, hub_inertia_kg_m2: float, omega_rad_s: float,
-                        model: str, elements: int) -> np.ndarray:
-    """Positive imaginary parts (rad/s) of the undamped elastic poles, ascending."""
+def _assembled(beam: fem_beam.Beam, hub_inertia_kg_m2: float, omega_rad_s: float,
+               model: str, elements: int) -> dict:
+    """Dense (M, G, K) of the free-hub full system in z = (θ, v, s) and the tip DOFs."""
     ops = fem_beam.assemble_full(beam, elements)
     mass_b, gyro_b, stiffness_b = (m.toarray() for m in FullForms(ops, omega_rad_s,
                                                                   model).assembled())
@@ -53,8 +57,39 @@ def full_free_hub_poles(beam: fem_beam.Beam, hub_inertia_kg_m2: float, omega_rad
     gyro[0, 1 + nb:] = 2.0 * g
     gyro[1 + nb:, 0] = -2.0 * g
     stiffness[1:, 1:] = 2.0 * stiffness_b
+    # the tip's transverse and axial DOFs: the last node's value DOFs of each field
+    tip_v = 1 + int(np.flatnonzero(ops.bending.free_dofs == 2 * elements)[0])
+    tip_s = 1 + nb + int(np.flatnonzero(axial.free_dofs == axial.vertex_dofs[-1])[0])
+    return {"mass": mass, "gyro": gyro, "stiffness": stiffness, "tip_v": tip_v,
+            "tip_s": tip_s}
+
+
+def full_free_hub_poles(beam: fem_beam.Beam, hub_inertia_kg_m2: float, omega_rad_s: float,
+                        model: str, elements: int) -> np.ndarray:
+    """Positive imaginary parts (rad/s) of the undamped elastic poles, ascending."""
+    parts = _assembled(beam, hub_inertia_kg_m2, omega_rad_s, model, elements)
+    mass, gyro, stiffness = parts["mass"], parts["gyro"], parts["stiffness"]
+    size = mass.shape[0]
     inverse = np.linalg.inv(mass)
     first_order = np.block([[np.zeros((size, size)), np.eye(size)],
                             [-inverse @ stiffness, -inverse @ gyro]])
     poles = np.linalg.eigvals(first_order)
     return np.sort(poles.imag[poles.imag > 1e-6])
+
+
+def full_free_hub_response(beam: fem_beam.Beam, hub_inertia_kg_m2: float,
+                           omega_rad_s: float, model: str, elements: int,
+                           frequencies_rad_s) -> dict[str, np.ndarray]:
+    """Torque → hub angle, tip deflection and tip stretch at s = iω of the unreduced,
+    undamped system: one dense solve of (K − ω²M + iωG) z = e_θ per frequency."""
+    parts = _assembled(beam, hub_inertia_kg_m2, omega_rad_s, model, elements)
+    torque = np.zeros(parts["mass"].shape[0])
+    torque[0] = 1.0
+    out = {"hub_angle": [], "tip_deflection": [], "tip_axial": []}
+    for w in np.asarray(frequencies_rad_s, float):
+        z = np.linalg.solve(parts["stiffness"] - w**2 * parts["mass"] + 1j * w * parts["gyro"],
+                            torque)
+        out["hub_angle"].append(z[0])
+        out["tip_deflection"].append(z[parts["tip_v"]])
+        out["tip_axial"].append(z[parts["tip_s"]])
+    return {k: np.array(v) for k, v in out.items()}

@@ -45,6 +45,9 @@ from fem_beam.field_blocks import nearest_roots
 __all__ = ["GyroscopicModes", "gyroscopic_modes", "modal_truncation", "unreduced_dc_gain",
            "unreduced_response"]
 
+_DENSE_SIZE = 300
+"""Below this first-order size (NE ≈ 37) a dense eigen-solve is cheaper than ARPACK."""
+
 _REAL_TOLERANCE = 1e-8
 """|Re λ| (or |Im λ|) below this fraction of |λ| counts as zero: a stable (or real) exponent."""
 
@@ -95,14 +98,18 @@ def _arpack(system: FullSystem, count: int) -> tuple[np.ndarray, np.ndarray]:
     lu = spla.splu((a - sigma * e).tocsc())
     operator = spla.LinearOperator((size, size), matvec=lambda x: lu.solve(e @ x),
                                    dtype=float)
-    wanted = min(2 * count + 5, size - 2)
-    if wanted >= size - 2 or size < 40:
+    wanted = 2 * count + 5
+    nu = None
+    if size > _DENSE_SIZE and wanted < size - 2:
+        try:
+            nu, vectors = spla.eigs(operator, k=wanted, which="LM", tol=0.0,
+                                    ncv=min(size, max(2 * wanted + 1, 60)), maxiter=20 * size)
+        except spla.ArpackNoConvergence:
+            nu = None  # the dense solve below answers instead
+    if nu is None:
         import scipy.linalg as la
 
-        nu, vectors = la.eig(la.solve((a - sigma * e).toarray(), e.toarray()))
-    else:
-        nu, vectors = spla.eigs(operator, k=wanted, which="LM", tol=1e-14,
-                                ncv=min(size, max(2 * wanted + 1, 40)))
+        nu, vectors = la.eig(lu.solve(e.toarray()))
     lam = sigma + 1.0 / nu
     rates = vectors[system.size - 1:]  # ż = λ z
     keep = np.abs(lam) > 1e-9 * np.max(np.abs(lam))  # the rigid (zero) exponent

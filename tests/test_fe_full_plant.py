@@ -1,0 +1,263 @@
+"""The FE full plant (compare.plant.fe_full_plant): the second route to the full free-hub plant.
+
+Checked against the assumed-mode full plant (another discretization of the same physics),
+against the Ω = 0 decoupling into the simplified FE plant and the analytic clamped–free rod,
+against its own unreduced system (the reduction) and against tests/full_plant_reference.py
+(the same expansion assembled apart: assembly, solvers and realization). Every check at
+Ω > 0 fails when the gyroscopic terms (g, the hub–axial coupling, and R, the Coriolis
+coupling of the fields) are dropped: the numbers in each comment say by how much.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+
+import amm
+import fem_beam
+from compare.cli.app import main
+from compare.plant import linearize_amm, linearize_fe
+from compare.plant.fe_full_route import fe_full_system
+from compare.plant.gyroscopic_modes import gyroscopic_modes, unreduced_dc_gain
+from compare.plant.plant import FE_ROUNDOFF_FACTOR
+
+SAT = amm.PAPER_SATELLITE
+BEAM = fem_beam.PAPER_BEAM
+ALL = ("hub_angle", "hub_rate", "tip_deflection", "tip_axial", "root_moment")
+
+
+def _frequencies(plant) -> np.ndarray:
+    return np.sqrt(np.abs(np.array(plant.elastic_eigenvalues_rad2_s2)))
+
+
+def _fe_full(omega, modes=5, elements=None, outputs=None, damping=0.0):
+    return linearize_fe(BEAM, SAT.hub_inertia, omega, "foam", modes=modes, elements=elements,
+                        full=True, outputs=outputs, damping=damping)
+
+
+@pytest.mark.parametrize(("omega", "n"), [(1.0, 20), (5.0, 20)])
+def test_poles_agree_with_the_amm_full_plant_within_both_estimates(omega, n):
+    # measured gap / (sum of both estimates): 0.24–0.98 at 1 rad/s, 0.59–0.99 at 5 rad/s;
+    # without g and R the FE poles move by 2.1e-6 (1 rad/s) and 5.5e-5 (5 rad/s) on mode 1,
+    # 1100 and 35 times the allowed 1.9e-9 and 1.6e-6
+    fe = _fe_full(omega)
+    am = linearize_amm(SAT, omega, "foam", modes=n, full=True)
+    a, b = _frequencies(fe), _frequencies(am)[:fe.modes]
+    allowed = np.array(fe.eigenvalue_errors) + np.array(am.eigenvalue_errors[:fe.modes])
+    assert np.all(np.abs(a - b) / b <= allowed)
+    assert fe.full and fe.route == "fe" and fe.stable
+
+
+def test_amm_full_plant_converges_to_the_fe_one_as_n_grows():
+    # the assumed-mode plant at n = 5, 10, 20 against the FE one (NE = 104, error ≤ 2.4e-7):
+    # mode 1's gap shrinks 2.6e-4 → 4.0e-5 → 1.6e-6 at 5 rad/s, to the FE estimate's level
+    fe = _frequencies(_fe_full(5.0))
+    gaps = [abs(_frequencies(linearize_amm(SAT, 5.0, "foam", modes=n, full=True))[0] - fe[0])
+            / fe[0] for n in (5, 10, 20)]
+    assert gaps[0] > gaps[1] > gaps[2]
+    assert gaps[2] < 5e-6
+
+
+def test_at_rest_the_full_plant_is_the_simplified_one_plus_the_clamped_free_rod():
+    # Ω = 0: g = 0, no stretch, no Coriolis, so the bending poles are the simplified FE
+    # plant's on the same mesh (same matrices: to the two solvers' round-off, 2 × 4ε·NE²)
+    # and the axial ones the clamped–free rod's, ω_k = (2k − 1)π/2L √(EA/ρA) (the hub is
+    # rigid and both beams stretch alike, so the root does not move; no tip mass here)
+    elements, modes = 104, 15
+    full = _fe_full(0.0, modes=modes, elements=elements)
+    simplified = linearize_fe(BEAM, SAT.hub_inertia, 0.0, "foam", modes=modes,
+                              elements=elements)
+    bending = _frequencies(simplified)
+    speed = math.sqrt(BEAM.youngs_modulus / BEAM.density)
+    rod = np.array([(2 * k - 1) * math.pi / (2 * BEAM.length) * speed for k in (1, 2)])
+    roundoff = 2 * FE_ROUNDOFF_FACTOR * np.finfo(float).eps * elements**2 + 1e-12
+    matched_axial = 0
+    for w, error in zip(_frequencies(full), full.eigenvalue_errors, strict=True):
+        near_bending = np.min(np.abs(bending - w)) / w
+        near_rod = np.min(np.abs(rod - w)) / w
+        if near_rod < 1e-3:
+            assert near_rod <= error  # the plant's own estimate bounds the mesh error
+            matched_axial += 1
+        else:
+            assert near_bending <= roundoff
+    assert matched_axial == 1  # 803 rad/s sits between bending modes 13 and 14
+
+
+def _true_errors(plant, truth) -> np.ndarray:
+    a, b = _frequencies(plant), _frequencies(truth)
+    partners = np.array([b[int(np.argmin(np.abs(b - w)))] for w in a])
+    return np.abs(a - partners) / partners
+
+
+@pytest.mark.parametrize("omega", [1.0, 5.0])
+def test_the_printed_pole_estimates_bound_the_true_error_and_are_not_pessimistic(omega):
+    # true error: against NE = 400, whose own estimate (≤ 1.4e-10, its round-off) is
+    # allowed for. Measured estimate/true 1.00 on NE = 12 and 24 (checked against 2NE and 4NE)
+    # and 1.00–1.07 on 40, 60 (against NE/2, NE/4)
+    truth = _fe_full(omega, modes=8, elements=400)
+    slack = np.array(truth.eigenvalue_errors[:5])
+    # and the truth is the physics': the assumed-mode full plant agrees within both estimates
+    # (without g and R the FE poles move by 2.1e-6 / 5.5e-5, far beyond)
+    am = linearize_amm(SAT, omega, "foam", modes=20, full=True)
+    gap = np.abs(_frequencies(truth)[:5] - _frequencies(am)[:5]) / _frequencies(am)[:5]
+    assert np.all(gap <= slack + np.array(am.eigenvalue_errors[:5]))
+    for elements in (12, 24, 40, 60):
+        plant = _fe_full(omega, elements=elements)
+        true = _true_errors(plant, truth)
+        estimate = np.array(plant.eigenvalue_errors)
+        assert np.all(estimate + slack >= true)
+        assert np.all(estimate <= 10.0 * (true + slack))
+
+
+def _reference_response(omega, elements, frequencies):
+    from full_plant_reference import full_free_hub_response
+
+    return full_free_hub_response(BEAM, SAT.hub_inertia, omega, "foam", elements, frequencies)
+
+
+@pytest.mark.parametrize("omega", [1.0, 5.0])
+def test_the_reduced_response_matches_the_unreduced_system_within_its_truncation(omega):
+    # G(iω) below the first mode (2.3 and 3.8 rad/s), 10 modes kept, NE = 40: against the
+    # unreduced system of tests/full_plant_reference.py (dense solves, no modes). The gap is
+    # the dropped modes' share, ≤ the stated DC-gain error (measured 1.1e-7 of the tip
+    # deflection at 1 rad/s); without g and R the tip response moves by 4.7e-6 (1 rad/s),
+    # 1.2e-4 (5 rad/s), and the tip stretch, which only g drives, vanishes
+    elements, frequencies = 40, np.array([0.3, 1.0])
+    plant = _fe_full(omega, modes=10, elements=elements, outputs=ALL)
+    got = plant.frequency_response(frequencies)
+    reference = _reference_response(omega, elements, frequencies)
+    dc = plant.dc_gain()
+    for name in ("tip_deflection", "hub_angle"):
+        gap = np.abs(got[plant.output_index(name)] - reference[name])
+        assert np.all(gap <= 1.01 * plant.dc_gain_errors[name] * abs(dc[name]))
+    # the tip stretch has no elastic static part; its response is the rigid spin-up's
+    # stretch (a 1/s pole) and the kept modes': 1e-9 relative here, measured 1.6e-10
+    axial = got[plant.output_index("tip_axial")]
+    assert np.all(np.abs(axial - reference["tip_axial"]) <= 1e-8 * np.abs(reference["tip_axial"]))
+
+
+def test_dc_gain_truncation_shrinks_with_the_kept_modes_and_is_measured():
+    # the tip deflection's DC share of the dropped modes: 4.1e-6 (5 modes), 1.1e-7 (10)
+    system = fe_full_system(fem_beam.assemble_full(BEAM, 40), SAT.hub_inertia, 1.0, "foam",
+                            ("tip_deflection",))
+    exact = unreduced_dc_gain(system)[0]
+    shares = []
+    for modes in (5, 10):
+        plant = _fe_full(1.0, modes=modes, elements=40, outputs=("tip_deflection",))
+        shares.append(abs(plant.dc_gain()["tip_deflection"] - exact) / abs(exact))
+        assert shares[-1] <= plant.dc_gain_errors["tip_deflection"]
+    assert shares[1] < shares[0] / 10
+    assert "dropped modes' share of the DC gain" in plant.accuracy
+
+
+def _amm_static_limit(omega: float, n: int) -> float:
+    """lim_{s→0} of the assumed-mode plant's torque → tip deflection, from G(iω) at ω = 1e-4
+    rad/s (its O(ω²/ω₁²) = 2e-9 below every gap used here). Not ``Plant.dc_gain``: in the
+    spinning full model that one holds the hub rate, leaving out the Coriolis force of the
+    stretch rate a steady spin-up has (4.5e-6 of the gain at 1 rad/s, 1.1e-4 at 5)."""
+    plant = linearize_amm(SAT, omega, "foam", modes=n, full=True, outputs=("tip_deflection",))
+    return float(plant.frequency_response(np.array([1e-4]))[0, 0].real)
+
+
+@pytest.mark.parametrize(("omega", "n", "n_check"), [
+    (1.0, 10, 20),
+    pytest.param(5.0, 20, 40, marks=pytest.mark.slow),
+])
+def test_the_dc_gain_is_the_static_limit_of_the_amm_full_plant(omega, n, n_check):
+    # FE full plant on 20 modes, NE = 104 (stated error 4.4e-9 / 1.8e-8) against the
+    # assumed-mode plant's static limit on n_check modes, allowed its gap to n: measured
+    # 2.5e-8 of 6.9e-7 allowed at 1 rad/s, 1.3e-7 of 3.6e-6 at 5. Without g and R the FE gain
+    # moves by 4.5e-6 / 1.1e-4
+    plant = _fe_full(omega, modes=20, elements=104, outputs=("tip_deflection",))
+    got = plant.dc_gain()["tip_deflection"]
+    reference, coarser = _amm_static_limit(omega, n_check), _amm_static_limit(omega, n)
+    allowed = plant.dc_gain_errors["tip_deflection"] + abs(reference - coarser) / abs(reference)
+    assert abs(got - reference) / abs(reference) <= allowed
+
+
+def test_the_independent_reference_poles_at_the_same_mesh():
+    # same expansion, assembled apart, solved by one dense first-order eigvals: measured
+    # ≤ 4e-9 relative (the dense solve's round-off on ‖M⁻¹K‖); without g and R: 2.1e-6
+    from full_plant_reference import full_free_hub_poles
+
+    elements = 40
+    reference = full_free_hub_poles(BEAM, SAT.hub_inertia, 1.0, "foam", elements)[:6]
+    got = _frequencies(_fe_full(1.0, modes=6, elements=elements))
+    assert np.allclose(got, reference, rtol=1e-7, atol=0)
+
+
+def test_damped_modes_and_the_rigid_pair():
+    plant = _fe_full(1.0, damping=0.02, elements=40)
+    poles = plant.poles
+    rigid = np.sort(np.abs(poles))[:2]
+    assert np.all(rigid < 1e-10)
+    omega = _frequencies(plant)
+    for w in omega:
+        expected = complex(-0.02 * w, w * math.sqrt(1 - 0.02**2))
+        assert np.min(np.abs(poles - expected)) < 1e-9 * w
+    # the rigid mode: θ → 1/(J s²) with J = J* + gᵀK⁻¹g, the stretch of spinning up
+    # included; the assumed-mode model's axial field gives the same from its own matrices
+    # (measured 1.0e-12 relative at n = 10; without g it is J*, 1.6e-6 below)
+    m = amm.modal_matrices(SAT, 10, axial=True)
+    stiffness = m.K1 - m.M1
+    stretch = np.linalg.solve(stiffness, m.V1)
+    g = 2.0 * (m.V1 + m.M1 @ stretch)
+    inertia = (m.rigid_inertia + 2 * m.V1 @ stretch + stretch @ m.M1 @ stretch
+               + g @ np.linalg.solve(stiffness, g))
+    assert plant.rigid_inertia_kg_m2 == pytest.approx(inertia, rel=1e-9)
+
+
+def test_gyroscopic_modes_are_exact_eigenpairs():
+    # right and left vectors: (λ²M + λG + K) z = 0 and (λ²M − λG + K) w = 0, normalized
+    system = fe_full_system(fem_beam.assemble_full(BEAM, 24), SAT.hub_inertia, 5.0, "foam",
+                            ("hub_angle",))
+    found = gyroscopic_modes(system, 4)
+    m, g, k = system.mass, system.gyroscopic, system.stiffness
+    for lam, z, w in zip(found.exponents_1_s, found.right.T, found.left.T, strict=True):
+        # normwise backward error (Tisseur): ‖P(λ)v‖ / ((|λ|²‖M‖ + |λ|‖G‖ + ‖K‖)‖v‖), 1-norms;
+        # measured ≤ 4e-13 (round-off on the stiff rotation DOFs' ‖K‖ ~ 1e7)
+        norms = [spla.norm(x, 1) for x in (m, g, k)]
+        for v, sign in ((z, 1.0), (w, -1.0)):
+            residual = lam**2 * (m @ v) + sign * lam * (g @ v) + k @ v
+            scale = (abs(lam) ** 2 * norms[0] + abs(lam) * norms[1] + norms[2]) \
+                * np.linalg.norm(v, 1)
+            assert np.linalg.norm(residual, 1) < 1e-11 * scale
+        assert abs(w @ (2 * lam * (m @ z) + g @ z) - 1) < 1e-10
+
+
+def test_cli_writes_the_fe_full_plant(tmp_path, capsys):
+    path = tmp_path / "p.json"
+    assert main(["linearize", "--method", "fe", "--full", "--omega", "1", "--elements", "24",
+                 "--outputs", ",".join(ALL), "--out", str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "FE foam plant, plane in, full model" in out
+    assert "est. rel. error" in out and "tip_axial 0 (no elastic static response)" in out
+    doc = json.loads(path.read_text())
+    assert doc["route"] == "fe" and doc["full"] is True
+    assert doc["dc_gain_errors_rel"]["tip_deflection"] > 0
+    assert doc["dc_gain_errors_rel"]["hub_rate"] is None
+
+
+@pytest.mark.parametrize(("argv", "message"), [
+    (["--method", "fe", "--outputs", "tip_axial"], "needs the full model"),
+    (["--method", "fe", "--full", "--elements", "0"], "--elements must be"),
+    (["--method", "fe", "--full", "--modes", "0"], "--modes must be"),
+])
+def test_fe_full_refusals(tmp_path, capsys, argv, message):
+    path = tmp_path / "p.npz"
+    assert main(["linearize", *argv, "--out", str(path)]) == 2
+    err = capsys.readouterr().err
+    assert message in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_tip_bodies_stay_refused_on_the_fe_full_plant(tmp_path, capsys):
+    from dataclasses import replace
+
+    with pytest.raises(ValueError, match="uniform beams with a point tip mass only"):
+        linearize_fe(replace(BEAM, tip_mass=1.0, tip_offset=0.1), SAT.hub_inertia, 1.0,
+                     "foam", modes=3, elements=12, full=True)
