@@ -84,7 +84,7 @@ def test_at_rest_the_full_plant_is_the_simplified_one_plus_the_clamped_free_rod(
             matched_axial += 1
         else:
             assert near_bending <= roundoff
-    assert matched_axial == 1  # 803 rad/s sits between bending modes 13 and 14
+    assert matched_axial == 1  # 802.5 rad/s is the 13th mode, between bending modes 12 and 13
 
 
 def _true_errors(plant, truth) -> np.ndarray:
@@ -93,11 +93,18 @@ def _true_errors(plant, truth) -> np.ndarray:
     return np.abs(a - partners) / partners
 
 
-@pytest.mark.parametrize("omega", [1.0, 5.0])
-def test_the_printed_pole_estimates_bound_the_true_error_and_are_not_pessimistic(omega):
+@pytest.mark.parametrize(("omega", "meshes"), [
+    (1.0, (12, 24, 40, 60)),
+    (5.0, (12, 24, 40, 60)),
+    pytest.param(20.0, (12, 24, 40, 60, 104), marks=pytest.mark.slow),
+    pytest.param(1.0, (80, 104, 160), marks=pytest.mark.slow),
+])
+def test_the_printed_pole_estimates_bound_the_true_error_and_are_not_pessimistic(omega,
+                                                                                 meshes):
     # true error: against NE = 400, whose own estimate (≤ 1.4e-10, its round-off) is
     # allowed for. Measured estimate/true 1.00 on NE = 12 and 24 (checked against 2NE and 4NE)
-    # and 1.00–1.07 on 40, 60 (against NE/2, NE/4)
+    # and 0.92–1.07 on 40, 60 (against NE/2, NE/4; 0.92 where NE = 400's own error is 10 %
+    # of the truth), 1.2–1.43 at 20 rad/s
     truth = _fe_full(omega, modes=8, elements=400)
     slack = np.array(truth.eigenvalue_errors[:5])
     # and the truth is the physics': the assumed-mode full plant agrees within both estimates
@@ -105,7 +112,7 @@ def test_the_printed_pole_estimates_bound_the_true_error_and_are_not_pessimistic
     am = linearize_amm(SAT, omega, "foam", modes=20, full=True)
     gap = np.abs(_frequencies(truth)[:5] - _frequencies(am)[:5]) / _frequencies(am)[:5]
     assert np.all(gap <= slack + np.array(am.eigenvalue_errors[:5]))
-    for elements in (12, 24, 40, 60):
+    for elements in meshes:
         plant = _fe_full(omega, elements=elements)
         true = _true_errors(plant, truth)
         estimate = np.array(plant.eigenvalue_errors)

@@ -85,9 +85,12 @@ def _theta_free(system: FullSystem) -> tuple[sp.csc_matrix, sp.csc_matrix]:
 
 
 def _shift(system: FullSystem) -> float:
-    """A real shift near 0 that no exponent sits on: 1e-3 of √(EI/ρAL⁴), far below the first
-    elastic mode (3.5 times that clamped, more with the hub free and spinning)."""
-    return 1e-3 * math.sqrt(system.forms.ops.beam.frequency_scale_rad2_s2)
+    """A real shift near 0 that no exponent sits on: 0.3 √(EI/ρAL⁴), below the first elastic
+    mode (3.5 times that clamped, more with the hub free and spinning). Not much closer to 0:
+    the rigid exponent's 1/σ would dominate the operator, and ARPACK, whose residuals are
+    relative to each Ritz value, then failed to converge now and then (1e-3 of it: ~1 run in
+    5 at NE = 400, which then cost a dense solve)."""
+    return 0.3 * math.sqrt(system.forms.ops.beam.frequency_scale_rad2_s2)
 
 
 def _arpack(system: FullSystem, count: int) -> tuple[np.ndarray, np.ndarray]:
@@ -102,7 +105,10 @@ def _arpack(system: FullSystem, count: int) -> tuple[np.ndarray, np.ndarray]:
     nu = None
     if size > _DENSE_SIZE and wanted < size - 2:
         try:
-            nu, vectors = spla.eigs(operator, k=wanted, which="LM", tol=0.0,
+            # a fixed start: the same plant on every run (the polish makes the exponents
+            # exact to round-off whatever the Ritz vectors' last digits)
+            start = np.random.default_rng(0).standard_normal(size)
+            nu, vectors = spla.eigs(operator, k=wanted, which="LM", tol=1e-13, v0=start,
                                     ncv=min(size, max(2 * wanted + 1, 60)), maxiter=20 * size)
         except spla.ArpackNoConvergence:
             nu = None  # the dense solve below answers instead
