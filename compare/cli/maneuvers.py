@@ -23,8 +23,11 @@ MIN_SAMPLES = 400  # trajectories are written at no fewer dense-output samples
 
 
 def _simulate(args: argparse.Namespace) -> str:
+    from compare.output.progress import compile_notice
+
+    with compile_notice("the maneuver kernels and DOP853"):  # at import, on a cold cache
+        from amm.simulation import DEFAULT_MAX_STEPS, StepBudgetError
     from amm.maneuvers import SpinUp, TorqueSlew
-    from amm.simulation import DEFAULT_MAX_STEPS, StepBudgetError
     from compare.output.files import atomic_paths, check_destinations, to_json
     from compare.routes import maneuver_runs
     from compare.scenes.beam_scene import amm_satellite
@@ -79,6 +82,11 @@ def _simulate(args: argparse.Namespace) -> str:
             raise UsageError("flexsat: error: --integrator residual holds high bending modes "
                              "quasi-static in the simplified model: not with --full")
         full = False  # the method asked for is the simplified model's
+    if args.integrator in ("auto", "exponential"):
+        # the selection flies the full model and many modes with it: compiled here, where
+        # the notice can say so, rather than silently inside the first run
+        with compile_notice("the exponential integrator"):
+            import amm.exponential  # noqa: F401
     try:
         selected = commands.maneuver_model(scene, maneuver, args.model, t_end,
                                            atol_tip_m=args.atol_tip, modes=args.modes,

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import sys
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import TextIO
 
-__all__ = ["ProgressBar", "TimeProgress"]
+__all__ = ["ProgressBar", "TimeProgress", "compile_notice"]
 
 
 class ProgressBar:
@@ -103,3 +106,61 @@ class TimeProgress:
         """End the bar's line if anything was drawn."""
         if self._done:
             self._bar.close()
+
+
+@contextmanager
+def compile_notice(what: str = "the maneuver kernels", after_s: float = 1.0,
+                   stream: TextIO | None = None, enabled: bool | None = None) -> Iterator[None]:
+    """Say that numba is compiling when the block is still running after ``after_s`` seconds.
+
+    A cold first maneuver compiles its kernels for several seconds of CPU before anything
+    else happens (docs/guide/performance.md); loaded from numba's cache the same imports take
+    a fraction of a second, so a block still busy after ``after_s`` is compiling, and a user
+    left without a word would take the tool for hung. One line when that happens, one when the
+    block ends; nothing otherwise, and nothing off a terminal (like :class:`ProgressBar`).
+
+    Parameters
+    ----------
+    what : str
+        What is compiled, for the message.
+    after_s : float
+        Seconds of wall time before the first line is written.
+    stream : text stream, optional
+        Where to write; default ``sys.stderr`` at entry.
+    enabled : bool, optional
+        Force the notice on or off; by default only when ``stream.isatty()``.
+
+    Examples
+    --------
+    >>> import io
+    >>> out = io.StringIO()
+    >>> with compile_notice(stream=out, enabled=True, after_s=60.0):
+    ...     pass
+    >>> out.getvalue()
+    ''
+    """
+    stream = sys.stderr if stream is None else stream
+    isatty = getattr(stream, "isatty", None)
+    if not (bool(isatty and isatty()) if enabled is None else enabled):
+        yield
+        return
+    start = time.perf_counter()
+    shown = threading.Event()
+
+    def show() -> None:
+        stream.write(f"compiling {what} with numba (a first run; later runs load the "
+                     "compiled code from numba's cache) ...\n")
+        stream.flush()
+        shown.set()
+
+    timer = threading.Timer(after_s, show)
+    timer.daemon = True  # never keeps an interrupted process alive
+    timer.start()
+    try:
+        yield
+    finally:
+        timer.cancel()
+        timer.join()
+        if shown.is_set():
+            stream.write(f"compiled in {time.perf_counter() - start:.1f} s\n")
+            stream.flush()
