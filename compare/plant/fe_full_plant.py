@@ -20,14 +20,8 @@ from dataclasses import replace
 
 import numpy as np
 
-from compare.plant.plant import (
-    FE_ROUNDOFF_FACTOR,
-    Plant,
-    _plant,
-    _worst,
-    check_damping,
-    relative_errors,
-)
+from compare.plant.estimates import FE_ROUNDOFF_FACTOR, relative_errors, worst
+from compare.plant.plant import Plant, _plant, check_damping
 from compare.selection.records import ROUNDOFF_FLOOR
 from compare.selection.richardson import check_meshes, coarse_then_fine, error_from_gaps
 
@@ -166,7 +160,7 @@ def linearize_fe_full(beam, hub_inertia_kg_m2: float, omega: float, model: str, 
                  "mesh: its printed DC gain is round-off)")
     accuracy = (f"FE full model (axial field, Coriolis, hub free) on NE = {elements} (cubic "
                 f"Hermite bending, quadratic axial; Richardson against NE = {meshes[0]} and "
-                f"{meshes[1]}, eigenvalues ~h^p with p observed in [2, 4]): {_worst(errors)}"
+                f"{meshes[1]}, eigenvalues ~h^p with p observed in [2, 4]): {worst(errors)}"
                 f"{capped}; modal truncation to the rigid mode and {modes} gyroscopic "
                 f"elastic modes (right/left eigenvectors: the kept poles are the mesh's own)"
                 f"{truncation_note}{zero_note}; the response above the highest kept "
