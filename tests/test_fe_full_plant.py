@@ -268,3 +268,44 @@ def test_tip_bodies_stay_refused_on_the_fe_full_plant(tmp_path, capsys):
     with pytest.raises(ValueError, match="uniform beams with a point tip mass only"):
         linearize_fe(replace(BEAM, tip_mass=1.0, tip_offset=0.1), SAT.hub_inertia, 1.0,
                      "foam", modes=3, elements=12, full=True)
+
+
+@pytest.mark.slow
+def test_the_out_of_plane_plant_agrees_with_the_amm_one():
+    # out of plane only g couples the hub (to the axial field); FE against AMM n = 40 within
+    # both estimates (measured gap / bound ≤ 0.99)
+    from dataclasses import replace
+
+    fe = linearize_fe(replace(BEAM, plane="out"), SAT.hub_inertia, 3.0, "foam", modes=5,
+                      full=True)
+    am = linearize_amm(replace(SAT, plane="out"), 3.0, "foam", modes=40, full=True)
+    a, b = _frequencies(fe), _frequencies(am)[:5]
+    allowed = np.array(fe.eigenvalue_errors) + np.array(am.eigenvalue_errors[:5])
+    assert np.all(np.abs(a - b) / b <= allowed)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("plane", ["in", "out"])
+def test_with_a_point_tip_mass_the_amm_plant_converges_to_the_fe_one(plane):
+    # the tip mass enters c, f, C and J on both routes. The FE plant is the more accurate
+    # here (its estimates ≤ 1.5e-7); the assumed-mode plant's gap to it is its error, and its
+    # own estimate reads 0.92–0.99 of that gap at n = 20 and 40 (measured), inside the
+    # [0.8, 1.25] asserted; the gap falls ≥ 8× from n = 20 to 40 (axial modes converge slowly
+    # towards a point load)
+    from dataclasses import replace
+
+    changes = {"tip_mass": 2.0, "plane": plane}
+    fe = linearize_fe(replace(BEAM, **changes), SAT.hub_inertia, 3.0, "foam", modes=5,
+                      full=True)
+    truth, truth_error = _frequencies(fe), np.array(fe.eigenvalue_errors)
+    gaps = []
+    for n in (20, 40):
+        am = linearize_amm(replace(SAT, **changes), 3.0, "foam", modes=n, full=True)
+        b = _frequencies(am)[:5]
+        gap = np.abs(b - truth) / truth
+        resolved = gap > 10 * truth_error
+        assert np.all(resolved[1:])
+        ratio = np.array(am.eigenvalue_errors[:5])[resolved] / gap[resolved]
+        assert np.all((ratio >= 0.8) & (ratio <= 1.25))
+        gaps.append(gap)
+    assert np.all(gaps[1][1:] <= gaps[0][1:] / 8)
