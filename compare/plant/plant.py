@@ -154,7 +154,10 @@ class Plant:
         it is the exact ``lim_{s→0} G(s)`` (the rigid mode does not move the beam, so they
         have no pole at 0); for the hub angle and rate it is the elastic part that rides on
         the ``1/(J s²)`` rigid term. In the full model spinning (Ω0 > 0) the Coriolis terms
-        couple the rigid mode to the axial field and this is the gain with the hub rate held.
+        couple the rigid mode to the axial field: the assumed-mode plant's ``(K, M)`` rigid
+        mode is not decoupled and this is the gain with the hub rate held (4.5e-6 off the
+        tip's static limit at 1 rad/s, 1.1e-4 at 5); the FE full plant's rigid mode is its
+        exact Jordan pair, and this is the exact limit of the elastic part.
 
         Returns
         -------
