@@ -94,8 +94,9 @@ def _true_errors(plant, truth) -> np.ndarray:
 
 
 @pytest.mark.parametrize(("omega", "meshes"), [
-    (1.0, (12, 24, 40, 60)),
-    (5.0, (12, 24, 40, 60)),
+    (1.0, (12, 40)),
+    pytest.param(1.0, (24, 60), marks=pytest.mark.slow),
+    pytest.param(5.0, (12, 24, 40, 60), marks=pytest.mark.slow),
     pytest.param(20.0, (12, 24, 40, 60, 104), marks=pytest.mark.slow),
     pytest.param(1.0, (80, 104, 160), marks=pytest.mark.slow),
 ])
@@ -145,6 +146,34 @@ def test_the_reduced_response_matches_the_unreduced_system_within_its_truncation
     # stretch (a 1/s pole) and the kept modes': 1e-9 relative here, measured 1.6e-10
     axial = got[plant.output_index("tip_axial")]
     assert np.all(np.abs(axial - reference["tip_axial"]) <= 1e-8 * np.abs(reference["tip_axial"]))
+
+
+@pytest.mark.parametrize(("omega", "meshes"), [
+    (1.0, (12, 40)),
+    pytest.param(1.0, (24, 60), marks=pytest.mark.slow),
+    pytest.param(5.0, (12, 24, 40, 60), marks=pytest.mark.slow),
+])
+def test_the_printed_dc_gain_estimates_bound_the_true_error(omega, meshes):
+    # truth: the hub-angle and tip gains as 40-mode modal sums on NE = 104 (allowed 1e-9:
+    # their mesh gap 52 → 104 is 2e-11 / 5e-10, the modes beyond 30 add < 1e-10; the
+    # unreduced solve drifts like ε·NE⁴ there and is not used), the root moment unreduced on
+    # NE = 400 (allowed 1e-5: its h² mesh error ~3e-6 and round-off ~3e-6). Measured
+    # (estimate + allowed) / true 1.00–7.1 on NE = 12–60 with 5 and 10 modes at 1 and 5
+    # rad/s; with the orders clipped at 2, as for the poles, the root moment's read 0.95
+    names = ("hub_angle", "tip_deflection", "root_moment")
+    modal = _fe_full(omega, modes=40, elements=104, outputs=names).dc_gain()
+    unreduced = unreduced_dc_gain(fe_full_system(fem_beam.assemble_full(BEAM, 400),
+                                                 SAT.hub_inertia, omega, "foam", names))
+    truth = np.array([modal["hub_angle"], modal["tip_deflection"], unreduced[2]])
+    allowed = np.array([1e-9, 1e-9, 1e-5])
+    for elements in meshes:
+        for modes in (5, 10):
+            plant = _fe_full(omega, modes=modes, elements=elements, outputs=names)
+            gain = np.array([plant.dc_gain()[n] for n in names])
+            estimate = np.array([plant.dc_gain_errors[n] for n in names])
+            true = np.abs(gain - truth) / np.abs(truth)
+            assert np.all(estimate + allowed >= true)
+            assert np.all(estimate <= 10.0 * (true + allowed))
 
 
 def test_dc_gain_truncation_shrinks_with_the_kept_modes_and_is_measured():

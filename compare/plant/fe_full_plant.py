@@ -9,7 +9,8 @@
   kept poles (they are the system's own exponents);
 - every DC gain: the share of the dropped modes, measured against the unreduced system on the
   same mesh (one bordered solve, :func:`compare.plant.gyroscopic_modes.unreduced_dc_gain`),
-  plus the mesh error of the unreduced gain by the same Richardson rule.
+  plus the mesh error of the unreduced gain by the same Richardson rule, plus that solve's
+  round-off :data:`GAIN_ROUNDOFF_FACTOR` ε·NE⁴.
 """
 
 from __future__ import annotations
@@ -25,11 +26,16 @@ from compare.plant.plant import Plant, _plant, check_damping
 from compare.selection.records import ROUNDOFF_FLOOR
 from compare.selection.richardson import check_meshes, coarse_then_fine, error_from_gaps
 
-__all__ = ["linearize_fe_full", "MAX_DENSE_ELEMENTS"]
+__all__ = ["linearize_fe_full", "MAX_DENSE_ELEMENTS", "GAIN_ROUNDOFF_FACTOR"]
 
 MAX_DENSE_ELEMENTS = 400
 """The simplified FE plant's mesh cap (``compare.plant.plant``), kept for the full one: the
 assembled matrices' round-off grows like NE⁴ and the estimates' checks like 4 NE."""
+
+GAIN_ROUNDOFF_FACTOR = 1.0
+"""Round-off of the unreduced DC gain (a sparse solve with the assembled matrices, whose
+condition grows like NE⁴), relative, as a multiple of ε·NE⁴: measured 0.11 at NE = 208 and
+0.50 at 400 (the hub-angle and tip gains against the 30-mode modal sums, which do not drift)."""
 
 _GUARD = 4
 """Modes solved beyond those kept on the check meshes, so that nearest matching finds each
@@ -67,6 +73,34 @@ def _gaps(answer: np.ndarray, check: np.ndarray, elements: int, other: int) -> n
     """Relative gaps of √|ω²| mode by mode, normalized by the finer mesh; inf where a mode
     is stable on one mesh and divergent on the other."""
     return np.array(relative_errors(*coarse_then_fine(answer, check, elements, other)))
+
+
+GAIN_ORDER_RANGE = (1.0, 4.0)
+"""Orders a DC gain's Richardson estimate may use: down to h¹, not h² as for the poles. The
+root moment EI v''(0) converges like h² only asymptotically and slower before (its gaps on
+10–80 elements shrink by 3.5, 3.75, 3.97 per halving, 5 rad/s): clipped at 2 its estimate
+read 0.95 of the true error."""
+
+
+def _gain_mesh_error(elements: int, meshes: tuple[int, int], gap: np.ndarray,
+                     gap_next: np.ndarray) -> np.ndarray:
+    """:func:`compare.selection.richardson.error_from_gaps` with :data:`GAIN_ORDER_RANGE`."""
+    first, second = meshes
+    low, high = GAIN_ORDER_RANGE
+    with np.errstate(divide="ignore", invalid="ignore"):
+        target = gap_next / gap
+
+    def spread(a: float, b: float, p: np.ndarray) -> np.ndarray:
+        return np.abs(float(a) ** -p - float(b) ** -p)
+
+    lo, hi = np.full(np.shape(gap), low), np.full(np.shape(gap), high)
+    for _ in range(40):
+        mid = 0.5 * (lo + hi)
+        ratio = spread(first, second, mid) / spread(elements, first, mid)
+        above = ratio > target if second < first else ratio < target
+        hi, lo = np.where(above, mid, hi), np.where(above, lo, mid)
+    order = np.where(np.isfinite(target) | (gap > 0), 0.5 * (lo + hi), high)
+    return gap * float(elements) ** -order / spread(elements, first, order)
 
 
 def linearize_fe_full(beam, hub_inertia_kg_m2: float, omega: float, model: str, *,
@@ -140,15 +174,16 @@ def linearize_fe_full(beam, hub_inertia_kg_m2: float, omega: float, model: str, 
     gain_gap_next = _relative_gain_errors(*coarse_then_fine(unreduced[1], unreduced[2],
                                                             *meshes))
     finite = np.isfinite(gain_gap) & np.isfinite(gain_gap_next)
-    mesh_error = np.where(finite, error_from_gaps(
+    mesh_error = np.where(finite, _gain_mesh_error(
         elements, meshes, np.where(finite, gain_gap, 1.0),
         np.where(finite, gain_gap_next, 1.0)), np.inf)
     # an output with no elastic static response (the hub rate; the stretch, which only the
     # rigid spin-up moves) is zero on every mesh: a relative error means nothing there
     structural = [name for k, name in enumerate(names)
                   if all(u[k] == 0.0 for u in unreduced)]
+    gain_roundoff = GAIN_ROUNDOFF_FACTOR * np.finfo(float).eps * elements**4
     gain_errors = {name: (None if name in structural else
-                          float(truncation[k] + mesh_error[k]))
+                          float(truncation[k] + mesh_error[k] + gain_roundoff))
                    for k, name in enumerate(names)}
     worst_gain = max(((truncation[k], name) for k, name in enumerate(names)
                       if name not in structural), default=None)
