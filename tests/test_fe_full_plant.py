@@ -338,3 +338,26 @@ def test_with_a_point_tip_mass_the_amm_plant_converges_to_the_fe_one(plane):
         assert np.all((ratio >= 0.8) & (ratio <= 1.25))
         gaps.append(gap)
     assert np.all(gaps[1][1:] <= gaps[0][1:] / 8)
+
+
+def test_past_the_tlam_critical_speed_the_divergent_pair_is_realized_and_reported():
+    # TLAM at 2.5 rad/s: mode 1 diverges (±σ real). Its real pair becomes p̈ − σ²p; the
+    # plant says unstable with the growth rate, which the assumed-mode plant (n = 12)
+    # shares within both estimates, and the response matches the unreduced reference
+    # (measured 8e-8 of the tip response at 0.3 and 1 rad/s, 10 modes, NE = 40)
+    from full_plant_reference import full_free_hub_response
+
+    plant = linearize_fe(BEAM, SAT.hub_inertia, 2.5, "tlam", modes=10, elements=40,
+                         full=True, outputs=("hub_angle", "tip_deflection", "tip_axial"))
+    assert not plant.stable and "divergence (TLAM)" in plant.verdict
+    am = linearize_amm(SAT, 2.5, "tlam", modes=12, full=True)
+    sigma, sigma_amm = plant.growth_rate_1_s, am.growth_rate_1_s
+    allowed = plant.eigenvalue_errors[0] + am.eigenvalue_errors[0]
+    assert abs(sigma - sigma_amm) / sigma_amm <= allowed
+    frequencies = np.array([0.3, 1.0])
+    got = plant.frequency_response(frequencies)
+    reference = full_free_hub_response(BEAM, SAT.hub_inertia, 2.5, "tlam", 40, frequencies)
+    dc = plant.dc_gain()
+    gap = np.abs(got[plant.output_index("tip_deflection")] - reference["tip_deflection"])
+    assert np.all(gap <= 1.01 * plant.dc_gain_errors["tip_deflection"]
+                  * abs(dc["tip_deflection"]))
