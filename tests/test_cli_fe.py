@@ -110,7 +110,11 @@ def test_modes_vtu(tmp_path, capsys):
     # the shapes' frequencies with the estimate of the mesh they were written on
     assert main(["frequencies", "--model", "foam", "--omega", "1", "--json"]) == 0
     spectrum = json.loads(capsys.readouterr().out)
-    assert ", ".join(f"{f:.6g} Hz" for f in spectrum["frequencies_hz"]) in out
+    # printed with the digits the tolerance needs (compare.output.digits)
+    from compare.output.digits import significant_digits
+
+    d = significant_digits(spectrum["tolerance"])
+    assert ", ".join(f"{f:.{d}g} Hz" for f in spectrum["frequencies_hz"]) in out
     assert (f"estimated error {spectrum['estimated_error']:.1e} (relative" in out
             and f"NE = {spectrum['elements']}" in out)
 
@@ -135,7 +139,10 @@ def test_modes_past_the_critical_speed_names_the_divergence(tmp_path, capsys):
                  "--count", "3", "--json"]) == 0
     spectrum = json.loads(capsys.readouterr().out)
     growth = spectrum["growth_rate_1_s"][0]
-    assert path.exists() and f"divergence (growth rate {growth:.6g} 1/s), 1.8" in out
+    from compare.output.digits import significant_digits
+
+    d = significant_digits(spectrum["tolerance"])  # the digits the tolerance needs
+    assert path.exists() and f"divergence (growth rate {growth:.{d}g} 1/s), 1.8" in out
 
 
 def test_not_met_advice_names_the_largest_part_of_the_budget(capsys):

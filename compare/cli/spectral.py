@@ -327,17 +327,21 @@ def _modes(args: argparse.Namespace) -> str:
 
 
 def _mode_list(spectrum: dict) -> str:
-    """Each mode's frequency, or its instability and growth rate (past a critical speed)."""
+    """Each mode's frequency, or its instability and growth rate (past a critical speed), with
+    the digits the tolerance needs (printed to 6, a frequency met at 1e-8 read 1.7e-6 off)."""
+    from compare.output.digits import significant_digits
+
+    d = significant_digits(spectrum.get("tolerance"))
     items = []
     for f, kind, growth, flutter in zip(spectrum["frequencies_hz"], spectrum["instability"],
                                         spectrum["growth_rate_1_s"],
                                         spectrum["flutter_frequency_hz"], strict=True):
         if f is not None:
-            items.append(f"{f:.6g} Hz")
+            items.append(f"{f:.{d}g} Hz")
         elif kind == "flutter":
-            items.append(f"flutter at {flutter:.6g} Hz (growth rate {growth:.6g} 1/s)")
+            items.append(f"flutter at {flutter:.{d}g} Hz (growth rate {growth:.{d}g} 1/s)")
         else:
-            items.append(f"divergence (growth rate {growth:.6g} 1/s)")
+            items.append(f"divergence (growth rate {growth:.{d}g} 1/s)")
     return ", ".join(items)
 
 

@@ -264,21 +264,30 @@ def write_csv(path: str | os.PathLike, header: Sequence[str],
 
 
 def frequency_table(payload: dict, title: Callable[[dict], str]) -> str:
-    """Readable table of a ``frequencies`` payload (see the CLI's JSON contract)."""
-    lines = [title(payload), f"{'mode':>4}  {'omega^2 (rad^2/s^2)':>20}  {'f (Hz)':>12}  status"]
+    """Readable table of a ``frequencies`` payload (see the CLI's JSON contract), each number
+    with the digits its ``tolerance`` needs (:func:`compare.output.digits.significant_digits`;
+    ω² twice as many in relative terms as the frequency)."""
+    from compare.output.digits import significant_digits
+
+    tolerance = payload.get("tolerance")
+    d = significant_digits(tolerance)
+    d2 = significant_digits(None if tolerance is None else 2.0 * tolerance, minimum=10)
+    width = max(12, d + 7)
+    lines = [title(payload),
+             f"{'mode':>4}  {'omega^2 (rad^2/s^2)':>20}  {'f (Hz)':>{width}}  status"]
     kinds = payload.get("instability") or [None] * len(payload["stable"])
     flutter = payload.get("flutter_frequency_hz") or [None] * len(payload["stable"])
     for k, (lam, f, ok, g, kind, ff) in enumerate(
             zip(payload["eigenvalues_rad2_s2"], payload["frequencies_hz"], payload["stable"],
                 payload["growth_rate_1_s"], kinds, flutter, strict=True), start=1):
-        freq = f"{f:12.6g}" if ok else f"{'-':>12}"
+        freq = f"{f:{width}.{d}g}" if ok else f"{'-':>{width}}"
         if ok:
             status = "stable"
         elif kind == "flutter":
-            status = (f"UNSTABLE (flutter at {ff:.6g} Hz, growth rate {g:.6g} 1/s)")
+            status = (f"UNSTABLE (flutter at {ff:.{d}g} Hz, growth rate {g:.{d}g} 1/s)")
         else:
-            status = f"UNSTABLE (divergence, growth rate {g:.6g} 1/s)"
-        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {status}")
+            status = f"UNSTABLE (divergence, growth rate {g:.{d}g} 1/s)"
+        lines.append(f"{k:>4}  {lam:20.{d2}g}  {freq}  {status}")
     for warning in payload.get("warnings", []):
         lines.append(f"warning: {warning}")
     return "\n".join(lines)

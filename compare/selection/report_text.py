@@ -2,18 +2,30 @@
 
 from __future__ import annotations
 
+from compare.output.digits import significant_digits
 from compare.selection.case_runner import AnalysisResult
 from compare.selection.records import Answer
 
 __all__ = ["answer_lines", "summary_text", "summary_payload"]
 
 
-def _fmt(value) -> str:
-    return "-" if value is None else f"{value:.6g}"
+def _fmt(value, digits: int = 6) -> str:
+    return "-" if value is None else f"{value:.{digits}g}"
+
+
+def _metres(value, atol_m: float) -> str:
+    """A length to within a twentieth of the absolute tolerance."""
+    if value is None:
+        return "-"
+    relative = atol_m / abs(value) if value else None
+    return _fmt(value, significant_digits(relative))
 
 
 def _value_lines(answer: Answer) -> list[str]:
+    # the digits the tolerance needs: printed to 6, the paper's 0.29973 Hz "met" at 1e-6 was
+    # 1.7e-6 off on the screen
     v = answer.value
+    digits = significant_digits(answer.tolerance) if answer.units == "relative" else 6
     if answer.kind in ("frequencies", "campbell", "state-space"):  # a plant: its poles
         rows = list(zip(v["speeds_rad_s"], v["frequencies_hz"], v["growth_rate_1_s"],
                         strict=True))
@@ -21,20 +33,21 @@ def _value_lines(answer: Answer) -> list[str]:
             rows = [rows[0], rows[len(rows) // 2], rows[-1]]
         lines = []
         for omega, freqs, growth in rows:
-            parts = [_fmt(f) if f is not None else f"UNSTABLE(growth {g:.3g}/s)"
+            parts = [_fmt(f, digits) if f is not None else f"UNSTABLE(growth {g:.{digits}g}/s)"
                      for f, g in zip(freqs, growth, strict=True)]
             lines.append(f"    omega {omega:g} rad/s: " + ", ".join(parts) + " Hz")
         return lines
     if answer.kind == "critical-speed":
         speed = v["critical_speed_rad_s"]
         return ["    " + ("none: the lowest omega^2 stays positive" if speed is None
-                         else f"{speed:.10g} rad/s")]
+                         else f"{speed:.{max(10, digits)}g} rad/s")]
     s = v["summary"]
     if s["status"] != "ok":
         return [f"    {s['status'].upper()}: {s['stop_reason']}"]
-    return [f"    peak tip deflection {s['peak_tip_deflection_m']:.6g} m, residual "
-            f"{_fmt(s['residual_tip_amplitude_m'])} m, final rate {s['final_omega_rad_s']:.6g}"
-            " rad/s"]
+    atol = answer.tolerance
+    return [f"    peak tip deflection {_metres(s['peak_tip_deflection_m'], atol)} m, residual "
+            f"{_metres(s['residual_tip_amplitude_m'], atol)} m, final rate "
+            f"{s['final_omega_rad_s']:.6g} rad/s"]
 
 
 def answer_lines(answer: Answer) -> list[str]:

@@ -1,0 +1,83 @@
+"""Regressions found by the audit of the newer code (experiments/audit_fe.py): answers whose
+printed accuracy was wrong. Each test failed before its fix; the truth is independent of the
+answer's own estimate (named in each test)."""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+import pytest
+
+from compare.cli import main
+from compare.scenes.beam_scene import PAPER_SCENE
+
+BETA_L = (1.8751040687119611, 4.6940911329741745, 7.8547574382376126)
+
+
+def _cantilever_hz() -> np.ndarray:
+    """The paper's beam at rest, clamped-free: f_k = β_k² √(EI/ρAL⁴) / 2π (analytic)."""
+    s = PAPER_SCENE
+    w0 = math.sqrt(s.youngs_modulus * s.second_moment / (s.density * s.area * s.length**4))
+    return np.array([b**2 * w0 / (2 * math.pi) for b in BETA_L])
+
+
+def _off(printed, exact) -> float:
+    return float(np.max(np.abs(np.asarray(printed, float) - exact) / exact))
+
+
+RTOL = 1e-9
+
+
+def test_modes_prints_its_frequencies_to_the_accuracy_it_claims(tmp_path, capsys):
+    # `modes` printed its frequencies to 6 significant digits ("0.29973 Hz", the trailing zero
+    # dropped) beside "estimated error 2.4e-10 (tolerance 1e-9)": the numbers on the screen
+    # were 5e-7 off the analytic cantilever, 500× the tolerance said met. The tolerance
+    # holds the mesh's error (<= rtol/2 by the selection) plus the rounding (<= rtol/20
+    # by compare.output.digits): within rtol.
+    code = main(["modes", "--model", "natural", "--omega", "0", "--plane", "out", "--count",
+                 "3", "--rtol", repr(RTOL), "--vtu", str(tmp_path / "m.vtu")])
+    out = capsys.readouterr().out
+    assert code == 0 and "NOT MET" not in out
+    printed = [float(x) for x in re.findall(r"([0-9.e+-]+) Hz", out.splitlines()[0])]
+    assert len(printed) == 3
+    assert _off(printed, _cantilever_hz()) <= RTOL
+
+
+def test_frequency_table_prints_to_the_accuracy_it_claims(capsys):
+    # the `frequencies` text table had the same 6-digit f (Hz) column (ω² had 10 digits)
+    code = main(["frequencies", "--model", "natural", "--omega", "0", "--plane", "out",
+                 "--count", "3", "--rtol", repr(RTOL)])
+    out = capsys.readouterr().out
+    assert code == 0 and "NOT MET" not in out
+    rows = [line.split() for line in out.splitlines() if re.match(r"\s+\d+\s", line)]
+    hz = [float(r[2]) for r in rows]
+    omega2 = [float(r[1]) for r in rows]
+    exact = _cantilever_hz()
+    assert _off(hz, exact) <= RTOL
+    assert _off(np.sqrt(omega2) / (2 * math.pi), exact) <= RTOL
+
+
+def test_run_text_prints_to_the_accuracy_it_claims():
+    # `flexsat run` printed "0.29973, 1.87838, … Hz" with "(tolerance 1.0e-06) ok" for the
+    # paper's satellite: 1.7e-6 off on the screen (its JSON was right)
+    from compare.selection.report_text import answer_lines
+    from compare.selection.spectral import select_spectrum
+
+    answer = select_spectrum(PAPER_SCENE, "out", "prescribed", "natural", [0.0], 3, RTOL)
+    assert answer.met
+    line = next(x for x in answer_lines(answer) if x.strip().startswith("omega 0 rad/s"))
+    printed = [float(x) for x in line.split(":", 1)[1].replace("Hz", "").split(",")]
+    assert _off(printed, _cantilever_hz()) <= RTOL
+
+
+@pytest.mark.parametrize(("tolerance", "digits"), [(1e-3, 6), (1e-6, 8), (1e-9, 11),
+                                                    (1e-12, 14), (None, 6)])
+def test_significant_digits_keep_the_rounding_within_a_twentieth(tolerance, digits):
+    from compare.output.digits import significant_digits
+
+    assert significant_digits(tolerance) == digits
+    if tolerance is not None:
+        # the worst rounding of d digits (leading digit 1) against the tolerance's share
+        assert 5 * 10.0**-digits <= tolerance / 20 * (1 + 1e-12)
