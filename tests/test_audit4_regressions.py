@@ -81,3 +81,45 @@ def test_significant_digits_keep_the_rounding_within_a_twentieth(tolerance, digi
     if tolerance is not None:
         # the worst rounding of d digits (leading digit 1) against the tolerance's share
         assert 5 * 10.0**-digits <= tolerance / 20 * (1 + 1e-12)
+
+
+def test_campbell_crossing_model_error_is_that_modes_own():
+    # The crossings' "model error <=" was the sweep's worst estimate (every mode, both ends)
+    # times the crossing's sensitivity: on the paper's beam 80-3.8e5 × the true error
+    # (experiments/audit_fe.py), useless as a bound. TLAM out of plane is the natural beam,
+    # so its 1P crossings are the cantilever's ω_k exactly (analytic truth); the model's own
+    # part of the error is its root, found tightly on the chosen mesh, against ω_k.
+    import scipy.optimize as so
+
+    import fem_beam
+    from compare.scenes.beam_scene import fe_beam
+
+    code_out = _campbell(["--model", "tlam", "--plane", "out", "--speeds", "0:20:5",
+                          "--count", "3", "--per-rev", "1"])
+    ne = int(re.search(r"NE = (\d+)", code_out).group(1))
+    lines = re.findall(r"1P crossing: mode (\d) at ([0-9.]+) rad/s.*model error <= "
+                       r"([0-9.e+-]+) rad/s", code_out)
+    assert [int(m) for m, _, _ in lines] == [1, 2]
+    omega_k = 2 * math.pi * _cantilever_hz()
+    beam = fe_beam(PAPER_SCENE, "out")
+    for mode, _, printed in lines:
+        k = int(mode) - 1
+
+        def gap(w, k=k):
+            return fem_beam.frequencies(beam, w, "tlam", 3, ne).eigenvalues_rad2_s2[k] - w**2
+
+        root = so.brentq(gap, 0.9 * omega_k[k], 1.1 * omega_k[k], xtol=1e-14, rtol=1e-15)
+        true = abs(root - omega_k[k])
+        # the selection's mesh estimates read 0.73-2.9 of the true error; 0.5 is its safety
+        # margin, 20 the audit's line for a uselessly pessimistic estimate
+        assert 0.5 * true <= float(printed) <= 20.0 * true
+
+
+def _campbell(extra: list[str]) -> str:
+    import contextlib
+    import io
+
+    buffer = io.StringIO()
+    with contextlib.redirect_stdout(buffer):
+        assert main(["campbell", *extra]) == 0
+    return buffer.getvalue()

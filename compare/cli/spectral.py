@@ -265,11 +265,11 @@ def _campbell(args: argparse.Namespace) -> str:
                      f"{data.neighbour_mac[step, mode]:.3f}): refine the speeds there")
     for start, end in data.unstable_ranges_rad_s:
         lines.append(f"unstable: {data.divergence_label} for {start:.10g} to {end:.10g} rad/s")
-    model_error = chosen[args.method].total_error
+    answer = chosen[args.method]
     for c in data.crossings:
         lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.10g} "
                      f"rad/s ({c.speed_rpm:.10g} rpm), {c.frequency_hz:.10g} Hz"
-                     + _crossing_error(c, model_error))
+                     + _crossing_error(c, _crossing_model_error(args, answer, c)))
     if orders and not data.crossings:
         lines.append("no per-rev crossing in the speed range")
     for other in others:
@@ -281,6 +281,43 @@ def _campbell(args: argparse.Namespace) -> str:
         lines.append(",".join(header))
         lines += [",".join("" if v is None else f"{v:.10g}" for v in row) for row in rows]
     return "\n".join(lines)
+
+
+def _crossing_model_error(args: argparse.Namespace, answer, crossing) -> float | None:
+    """The relative error of the crossing mode's frequency at the crossing speed: that mode's
+    own estimate there on the sweep's model, plus (a simplified model) what the axial field
+    changes that mode by there; None when the model left a part unmeasured.
+
+    The sweep's estimate is the worst over every mode at both ends of the sweep (and the
+    axial field's effect at the fast end): printed with it, the crossings read 80–3.8e5 ×
+    their true error (experiments/audit_fe.py).
+    """
+    import numpy as np
+
+    from compare.scenes.beam_scene import SceneError
+    from compare.selection.gaps import SAFETY
+    from compare.selection.mode_errors import mode_errors_at
+
+    if crossing.speed_per_relative_error_rad_s is None or answer.total_error is None:
+        return None
+    scene = scene_of(args)
+    left_out = {k: v for k, v in answer.budget.items() if k != "discretization"}
+    if set(left_out) - {"axial_field"}:
+        return answer.total_error  # a part this measure does not know: the sweep's total
+    omega = crossing.omega_rad_s
+    try:
+        lam, errors, effects = mode_errors_at(
+            scene, args.plane or scene.plane, args.model, answer.model.route,
+            answer.model.size, answer.model.full, omega, args.count + 3,
+            axial="axial_field" in left_out)
+    except (ValueError, SceneError):
+        return answer.total_error  # the sweep's worst, which bounds it
+    # the crossing's sorted branch: the mode whose ω² is (kΩ)² there
+    branch = int(np.argmin(np.abs(lam - (crossing.order * omega) ** 2)))
+    estimate = float(errors[branch]) + (0.0 if effects is None else float(effects[branch]))
+    # a bound, as the selection trusts its estimates: with the margin of SAFETY (an explicit
+    # 6-element mesh's crossing read 0.99 of its true error, n = 3 assumed modes 0.94)
+    return estimate / SAFETY
 
 
 def _crossing_error(crossing, model_error: float | None) -> str:
