@@ -123,3 +123,30 @@ def _campbell(extra: list[str]) -> str:
     with contextlib.redirect_stdout(buffer):
         assert main(["campbell", *extra]) == 0
     return buffer.getvalue()
+
+
+def test_campbell_unstable_edge_says_how_accurate_it_is():
+    # The edges of an unstable range were printed to 10 digits with no accuracy at all. In
+    # plane the simplified TLAM diverges exactly at the cantilever's ω_1 (analytic truth);
+    # the model's own part is the root of the mesh's lowest ω², found tightly, against ω_1.
+    import scipy.optimize as so
+
+    import fem_beam
+    from compare.scenes.beam_scene import fe_beam
+
+    ne = 8
+    out = _campbell(["--model", "tlam", "--speeds", "0:20:5", "--count", "3",
+                     "--simplified", "--elements", str(ne)])
+    found = re.search(r"unstable: .* for ([0-9.]+) to 20 rad/s \(edge root-found: error <= "
+                      r"([0-9.e+-]+) rad/s, model error <= ([0-9.e+-]+) rad/s\)", out)
+    assert found is not None
+    edge, root_find, model_error = (float(x) for x in found.groups())
+    omega_1 = 2 * math.pi * _cantilever_hz()[0]
+    beam = fe_beam(PAPER_SCENE, "in")
+    root = so.brentq(lambda w: fem_beam.frequencies(beam, w, "tlam", 1, ne)
+                     .eigenvalues_rad2_s2[0], 1.8, 2.0, xtol=1e-14, rtol=1e-15)
+    true = abs(root - omega_1)
+    # as the crossings: within [0.5, 20] of the model's true error, and the printed edge
+    # within the two bounds and the 10-digit print's rounding
+    assert 0.5 * true <= model_error <= 20.0 * true
+    assert abs(edge - omega_1) <= root_find + model_error + 5e-10 * edge

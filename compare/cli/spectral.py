@@ -176,6 +176,9 @@ def _campbell(args: argparse.Namespace) -> str:
     from compare.selection.records import SelectionError
     from compare.studies import campbell as study
 
+    # the edges are root-found to this bracket (relative to the highest speed), as crossings
+    from compare.studies.mode_tracking import _ROOT_XTOL as ROOT_XTOL
+
     check_destinations({"--plot": args.plot, "--csv": args.csv})
     check_route_sizes(args)
     if args.compare:  # both routes run: both bounds apply
@@ -263,9 +266,15 @@ def _campbell(args: argparse.Namespace) -> str:
         lines.append(f"warning: mode tracking is ambiguous between {data.omega_rad_s[step]:.6g} "
                      f"and {data.omega_rad_s[step + 1]:.6g} rad/s ({data.labels[mode]}, MAC "
                      f"{data.neighbour_mac[step, mode]:.3f}): refine the speeds there")
-    for start, end in data.unstable_ranges_rad_s:
-        lines.append(f"unstable: {data.divergence_label} for {start:.10g} to {end:.10g} rad/s")
     answer = chosen[args.method]
+    for start, end in data.unstable_ranges_rad_s:
+        edges = [w for w in (start, end) if speeds.min() < w < speeds.max()]
+        errors = [_edge_model_error(args, answer, w) for w in edges]
+        lines.append(f"unstable: {data.divergence_label} for {start:.10g} to {end:.10g} rad/s"
+                     + ("" if not edges or None in errors else
+                        f" ({'edges' if len(edges) > 1 else 'edge'} root-found: error <= "
+                        f"{2.0 * ROOT_XTOL * max(float(np.max(np.abs(speeds))), 1.0):.1e} "
+                        f"rad/s, model error <= {max(errors):.1e} rad/s)"))
     for c in data.crossings:
         lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.10g} "
                      f"rad/s ({c.speed_rpm:.10g} rpm), {c.frequency_hz:.10g} Hz"
@@ -318,6 +327,47 @@ def _crossing_model_error(args: argparse.Namespace, answer, crossing) -> float |
     # a bound, as the selection trusts its estimates: with the margin of SAFETY (an explicit
     # 6-element mesh's crossing read 0.99 of its true error, n = 3 assumed modes 0.94)
     return estimate / SAFETY
+
+
+def _edge_model_error(args: argparse.Namespace, answer, edge: float) -> float | None:
+    """What the model's estimated error moves an unstable edge by (rad/s): the error of the
+    mode whose ω² is zero there (the product's measure near zero, against EI/(ρA L⁴)),
+    divided by that ω²'s slope in Ω, with the selection's safety margin; None unknown.
+
+    The edges were printed to 10 digits with no accuracy at all."""
+    import numpy as np
+
+    from compare.scenes.beam_scene import SceneError
+    from compare.selection.gaps import SAFETY, spectrum_scale
+    from compare.selection.mode_errors import chosen_spectrum, mode_errors_at
+
+    if answer.total_error is None:
+        return None
+    scene = scene_of(args)
+    plane, record = args.plane or scene.plane, answer.model
+    left_out = {k: v for k, v in answer.budget.items() if k != "discretization"}
+    if set(left_out) - {"axial_field"}:
+        return None
+    try:
+        lam, errors, effects = mode_errors_at(scene, plane, args.model, record.route,
+                                              record.size, record.full, edge, args.count + 3,
+                                              axial="axial_field" in left_out,
+                                              at_zero=True)
+        branch = int(np.argmin(np.abs(lam)))
+        step = 1e-4 * max(abs(edge), 1.0)
+        above, below = (chosen_spectrum(scene, plane, args.model, record.route, record.size,
+                                        record.full, edge + sign * step,
+                                        args.count + 3)[branch] for sign in (1.0, -1.0))
+    except (ValueError, SceneError):
+        return None
+    if above * below > 0.0:
+        return None  # not a root of this model here (an interpolated edge): no claim
+    slope = abs(above - below) / (2.0 * step)
+    if slope == 0.0:
+        return None
+    relative = float(errors[branch]) + (0.0 if effects is None else float(effects[branch]))
+    # relative of √|ω²| near zero is half the ω² error against the beam's scale
+    return 2.0 * relative * max(abs(float(lam[branch])), spectrum_scale(scene)) / slope / SAFETY
 
 
 def _crossing_error(crossing, model_error: float | None) -> str:

@@ -12,14 +12,15 @@ from __future__ import annotations
 import numpy as np
 
 from compare.scenes.beam_scene import Scene
-from compare.selection.gaps import relative_gaps, spectrum_scale
+from compare.selection.gaps import relative_gaps as _relative_gaps
+from compare.selection.gaps import spectrum_scale
 from compare.selection.records import ROUNDOFF_FLOOR
 
-__all__ = ["mode_errors_at"]
+__all__ = ["mode_errors_at", "chosen_spectrum"]
 
 
 def mode_errors_at(scene: Scene, plane: str, model: str, route: str, size: int, full: bool,
-                   omega_rad_s: float, count: int, axial: bool = False
+                   omega_rad_s: float, count: int, axial: bool = False, at_zero: bool = False
                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """The lowest ``count`` ω² of the chosen model at one speed, each one's estimated
     relative error (of √|ω²|, at least the 1e-12 floor), prescribed hub, and (``axial``, a
@@ -39,6 +40,9 @@ def mode_errors_at(scene: Scene, plane: str, model: str, route: str, size: int, 
         Spin speed (rad/s).
     count : int
         Sorted modes wanted.
+    at_zero : bool
+        Where a mode's ω² crosses zero (an unstable edge): the gaps without the rule that
+        counts a sign change as an error of 1 (there the meshes differ in sign by a hair).
     axial : bool
         Also measure the axial field: the full model on the same basis, rank by rank (the
         selection's measure; an axial mode among the lowest makes it large, not small).
@@ -54,6 +58,13 @@ def mode_errors_at(scene: Scene, plane: str, model: str, route: str, size: int, 
 
     scale = spectrum_scale(scene)
     speeds = (float(omega_rad_s),)
+
+    def relative_gaps(a, b, scale):
+        if not at_zero:
+            return _relative_gaps(a, b, scale)
+        a, b = np.asarray(a, float), np.asarray(b, float)
+        return np.abs(a - b) / np.maximum(np.abs(b), scale) / 2.0
+
     if route == "fe":
         from compare.selection.mesh_route import MeshSolves
 
@@ -82,3 +93,16 @@ def mode_errors_at(scene: Scene, plane: str, model: str, route: str, size: int, 
         errors = errors[:, :lam.shape[1]]
     effects = None if with_field is None else relative_gaps(lam, with_field, scale)[0]
     return lam[0], np.maximum(errors[0], ROUNDOFF_FLOOR), effects
+
+
+def chosen_spectrum(scene: Scene, plane: str, model: str, route: str, size: int, full: bool,
+                    omega_rad_s: float, count: int) -> np.ndarray:
+    """The lowest ``count`` ω² (rad²/s²) of the chosen model at one speed, prescribed hub."""
+    speeds = (float(omega_rad_s),)
+    if route == "fe":
+        from compare.selection.mesh_route import MeshSolves
+
+        return MeshSolves(scene, plane, model, count).spectrum(speeds, size, full)[1][0]
+    from compare.selection.spectral import amm_spectrum
+
+    return amm_spectrum(scene, plane, "prescribed", model, speeds, count, size, full)[1][0]
