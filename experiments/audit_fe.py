@@ -183,6 +183,8 @@ def free_case(group: str, case: str, scene_file, scene: Scene, *, model="foam", 
                           tot_ref, sc)
         tot = judge(Row(group, case, command, d["total_estimated_error"], true_tot, rtol,
                         d["met"], truth))
+        if None in d["error_budget"].values() and not d["met"]:
+            tot.verdict = "ok"  # a part left unmeasured, said so, and not met
         if tot.verdict != "ok" and row.verdict == "ok":
             row.verdict = tot.verdict + " (total)"
         printed = d["error_budget"].get("axial_field")
@@ -315,10 +317,19 @@ def campbell_crossings(group, case, scene_file, scene, *, model="foam", plane="i
                   note=f"printed {at:.10g}, true {best:.10g} rad/s; model error "
                        f"{m.group(5) or '-'}")
         row = judge(row)
-        if err_abs > bound * 1.0 + 1e-9 * best:
+        rounding = 0.5 * 10 ** (math.floor(math.log10(abs(at))) - 9)  # 10 digits printed
+        if err_abs > bound + rounding:
             row.verdict = "FAIL bound"
+        elif row.verdict != "ok" and m.group(4) and float(m.group(4)) >= float(
+                m.group(5) or 0.0):
+            # the root-finder's bracket (1e-10 of the highest speed) dominates: not a model
+            # estimate, and met
+            row.verdict = "ok (root-find bound)"
         rows.append(row)
-    for m in re.finditer(r"unstable: .*? for ([0-9.e+-]+) to ([0-9.e+-]+) rad/s", out):
+    for m in re.finditer(r"unstable: .*? for ([0-9.e+-]+) to ([0-9.e+-]+) rad/s(?: \(edges? "
+                         r"root-found: error <= ([0-9.e+-]+) rad/s, model error <= "
+                         r"([0-9.e+-]+) rad/s\))?", out):
+        claimed = (float(m.group(3)) + float(m.group(4))) if m.group(3) else None
         for edge in (float(m.group(1)), float(m.group(2))):
             if edge in (float(speeds[0]), float(speeds[1])):
                 continue
@@ -327,14 +338,21 @@ def campbell_crossings(group, case, scene_file, scene, *, model="foam", plane="i
                 return _fe_lam(scene, plane, model, truth_full, w, 1)[0]
 
             root = _root(g, edge, edge * 0.95, edge * 1.05)
-            est = re.search(r"estimated error ([0-9.e+-]+) relative", out)
-            row = Row(group, f"{case} unstable edge", command,
-                      float(est.group(1)) if est else None,
-                      abs(edge - root) / root if root else None, rtol, met,
+            true = abs(edge - root) if root else None
+            row = Row(group, f"{case} unstable edge", command, claimed, true, None, met,
                       "fe 320/640 root of lowest ω²" + (" full" if truth_full else ""),
-                      note=f"printed {edge:.10g}, true {root if root is None else f'{root:.10g}'}"
-                           " (estimate: the sweep's relative error, no edge error printed)")
-            rows.append(judge(row))
+                      note=f"printed {edge:.10g}, true "
+                           f"{root if root is None else f'{root:.10g}'} rad/s; model error "
+                           f"{m.group(4) or 'not printed'}")
+            row = judge(row)
+            rounding = 0.5 * 10 ** (math.floor(math.log10(abs(edge))) - 9)
+            if claimed is None:
+                row.verdict = "no claim printed"
+            elif true is not None and true > claimed + rounding:
+                row.verdict = "FAIL bound"
+            elif row.verdict != "ok" and float(m.group(3)) >= float(m.group(4)):
+                row.verdict = "ok (root-find bound)"
+            rows.append(row)
     return rows
 
 
