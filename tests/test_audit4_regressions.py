@@ -150,3 +150,17 @@ def test_campbell_unstable_edge_says_how_accurate_it_is():
     # within the two bounds and the 10-digit print's rounding
     assert 0.5 * true <= model_error <= 20.0 * true
     assert abs(edge - omega_1) <= root_find + model_error + 5e-10 * edge
+
+
+def test_free_hub_record_names_the_meshes_it_was_checked_against():
+    # The free hub's dense solve stops at 400 elements, so 150 elements for 50 modes are
+    # checked against NE/2 and NE/4 (check_meshes with the limit); the record said "2 NE and
+    # 4 NE" (the prescribed hub's rule). The truth: the meshes the estimate used.
+    from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
+    from compare.selection.richardson import check_meshes
+    from compare.selection.spectral import select_spectrum
+
+    assert check_meshes(150, 50, limit=DENSE_ELEMENT_LIMIT) == (75, 37)
+    answer = select_spectrum(PAPER_SCENE, "in", "free", "foam", [5.0], 50, 1e-3,
+                             elements=150, full=False)
+    assert "against NE/2 and NE/4" in answer.model.estimator

@@ -309,8 +309,8 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     estimator = (f"n against 2n = {2 * size} (nested Rayleigh-Ritz bases, same assembly)"
                  if route_used == "amm" else
                  "Richardson in NE against "
-                 + ("NE/2 and NE/4" if check_meshes(size, count)[0] < size
-                    else "2 NE and 4 NE")
+                 + ("NE/2 and NE/4" if check_meshes(size, count, limit=_dense_limit(hub))[0]
+                    < size else "2 NE and 4 NE")
                  + " (h^p, p observed in [2, 4]), relative error of sqrt|omega^2|")
     record = ModelRecord(
         route=route_used, size=size,
@@ -323,6 +323,15 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
     return Answer(kind=kind, value=_value(results, speeds, plane, hub, model, count),
                   estimated_error=estimate, tolerance=rtol, units="relative", model=record,
                   budget=budget, results=tuple(results))
+
+
+def _dense_limit(hub: str) -> int | None:
+    """The largest check mesh of a free hub's dense solve (None: the prescribed hub's)."""
+    if hub != "free":
+        return None
+    from compare.routes.fe_free_hub import DENSE_ELEMENT_LIMIT
+
+    return DENSE_ELEMENT_LIMIT
 
 
 def _check_request(speeds, count) -> None:
