@@ -569,11 +569,56 @@ def group_run() -> list[Row]:
     return rows
 
 
+# ----------------------------------------------------------------------------- axial measure
+
+def group_axial() -> list[Row]:
+    """The axial field's effect as the selection measures it when the mesh answers (assumed
+    modes, both models on n = max(8, count), rank by rank) against the converged effect (the
+    mesh, simplified against full, 640/1280 elements); and ``linearize``'s, on the plant's own
+    n, against assumed modes at n = 60 (each mode against its nearest full one)."""
+    from compare.plant.plant import linearize_amm, relative_errors
+    from compare.scenes.beam_scene import amm_satellite
+    from compare.selection.spectral import amm_spectrum
+
+    rows = []
+    cases = [("paper", PAPER[1], "foam", w) for w in (1.0, 5.0, 20.0)]
+    cases.append(("paper", PAPER[1], "tlam", 2.5))
+    for name, spec in (("tip2", dict(tip=2.0)), ("tip2-s100", dict(tip=2.0, slenderness=100)),
+                       ("s50", dict(slenderness=50)), ("hub2", dict(hub=2.0))):
+        _, scene = write_scene("ax-" + name, **spec)
+        cases += [(name, scene, "foam", w) for w in (1.0, 10.0, 30.0)]
+    for name, scene, model, omega in cases:
+        for count in (1, 3, 8, 16, 24):
+            n = max(8, count)
+            measured = gaps(*(amm_spectrum(scene, "in", "prescribed", model, [omega], count, n,
+                                           full)[1] for full in (False, True)), scale(scene))
+            true = gaps(fe_ref(scene, "in", model, [omega], count, False),
+                        fe_ref(scene, "in", model, [omega], count, True), scale(scene))
+            rows.append(judge(Row("axial", f"{name} {model} γ={omega:g} count {count}",
+                                  "(selection's axial measure, n = max(8, count))", measured,
+                                  true, None, None, "fe-ref 640/1280 full vs simplified")))
+    for name, spec in (("paper", None), ("tip2", dict(tip=2.0, inertia=10.0)),
+                       ("s50", dict(slenderness=50, inertia=10.0))):
+        scene = PAPER[1] if spec is None else write_scene("lin-" + name, **spec)[1]
+        satellite = amm_satellite(scene, "in", hub="free")
+        for omega in (1.0, 10.0, 30.0):
+            for modes in (1, 3, 10):
+                plant = linearize_amm(satellite, omega, "foam", modes=modes)
+                simplified = amm_ref(scene, "in", "foam", [omega], modes, False, n=60)[0]
+                full = amm_ref(scene, "in", "foam", [omega], 2 * modes + 6, True, n=60)[0]
+                true = float(np.max(relative_errors(simplified, full, nearest=True)))
+                rows.append(judge(Row("linearize-axial", f"{name} γ={omega:g} modes {modes}",
+                                      f"linearize --modes {modes} (axial_field_effect)",
+                                      plant.axial_field_effect, true, None, None,
+                                      "amm n=60 free hub, full vs simplified, nearest")))
+    return rows
+
+
 # ----------------------------------------------------------------------------- main
 
 GROUPS = {"free": group_free, "campbell": group_campbell,
           "mesh": group_mesh, "modes": group_modes,
-          "run": group_run}
+          "run": group_run, "axial": group_axial}
 
 
 def main(argv=None) -> int:
