@@ -20,6 +20,8 @@ def _numbers(text: str, flag: str) -> list[float]:
 
 
 def _summary(plant, path) -> str:
+    from compare.output.digits import significant_digits
+
     lines = [f"{plant.route.upper()} {plant.model} plant, plane {plant.plane}, "
              f"{'full' if plant.full else 'simplified'} model, Ω0 = {plant.omega0_rad_s:g} "
              f"rad/s: {len(plant.state_names)} states, input hub_torque (N*m), outputs "
@@ -32,9 +34,12 @@ def _summary(plant, path) -> str:
     for k, (lam, f, z, e) in enumerate(zip(plant.elastic_eigenvalues_rad2_s2,
                                            plant.elastic_frequencies_hz, plant.damping,
                                            plant.eigenvalue_errors, strict=True), start=1):
-        freq = f"{f:12.6g}" if f is not None else f"{'divergent':>12}"
+        # the digits each estimate needs (6 hid a 9e-11 estimate under 5e-7 of rounding)
+        d = significant_digits(e if e != float("inf") else None)
+        freq = f"{f:12.{d}g}" if f is not None else f"{'divergent':>12}"
         error = f"{e:15.1e}" if e != float("inf") else f"{'unresolved':>15}"
-        lines.append(f"{k:>4}  {lam:20.10g}  {freq}  {z:6.3g}  {error}")
+        lam_digits = significant_digits(None if e == float("inf") else 2.0 * e, minimum=10)
+        lines.append(f"{k:>4}  {lam:20.{lam_digits}g}  {freq}  {z:6.3g}  {error}")
     errors = plant.dc_gain_errors or {}
 
     def gain(name, value):
@@ -42,8 +47,11 @@ def _summary(plant, path) -> str:
             return f"{name} unbounded"
         if name in errors and errors[name] is None:
             return f"{name} 0 (no elastic static response)"
-        note = f" (est. rel. error {errors[name]:.1e})" if errors.get(name) is not None else ""
-        return f"{name} {value:.6g}{note}"
+        estimate = errors.get(name)
+        if estimate is None:
+            return f"{name} {value:.6g} (accuracy not estimated)"
+        return (f"{name} {value:.{significant_digits(estimate)}g} (est. rel. error "
+                f"{estimate:.1e})")
 
     gains = ", ".join(gain(k, v) for k, v in plant.dc_gain().items())
     lines.append(f"DC gain per N*m, rigid-body mode removed: {gains}")

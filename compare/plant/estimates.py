@@ -12,7 +12,8 @@ import numpy as np
 
 from compare.selection.records import ROUNDOFF_FLOOR
 
-__all__ = ["FE_ROUNDOFF_FACTOR", "TAIL_RATIO_CAP", "relative_errors", "tail_errors", "worst"]
+__all__ = ["FE_ROUNDOFF_FACTOR", "TAIL_RATIO_CAP", "relative_errors", "tail_errors", "worst",
+           "gain_tail_errors", "gain_note"]
 
 
 FE_ROUNDOFF_FACTOR = 4.0
@@ -86,3 +87,56 @@ def worst(errors: tuple[float, ...]) -> str:
         return (f"mode {k + 1} is stable on one model and divergent on the other: its "
                 "stability is not resolved")
     return f"worst estimated relative error of √|ω²| {errors[k]:.1e} (mode {k + 1})"
+
+
+def gain_tail_errors(names: tuple[str, ...], gains, richer, richest
+                     ) -> dict[str, float | None]:
+    """Each output's relative DC-gain error from three nested bases, the gaps summed as a
+    geometric tail as :func:`tail_errors` sums the poles' (exact for a power law in n with n
+    doubled); None for an output with no elastic static response (zero on every basis to
+    round-off: the hub rate), inf where a basis has no static gain (a critical speed).
+
+    Parameters
+    ----------
+    names : tuple of str
+        Output names, in the order of the gains.
+    gains, richer, richest : ndarray or None
+        The DC gains (output unit per N·m) on n, n′ and n″ modes; None at a critical speed.
+    """
+    if gains is None or richer is None or richest is None:
+        return dict.fromkeys(names, math.inf)
+    out: dict[str, float | None] = {}
+    for k, name in enumerate(names):
+        a, b, c = float(gains[k]), float(richer[k]), float(richest[k])
+        scale = max(abs(a), abs(b), abs(c))
+        # no elastic static part: what is left is round-off of the solves (1e-19 against
+        # gains of 1e-4 on the paper's hub rate)
+        if scale == 0.0 or scale <= 1e-12 * _largest(gains, richer, richest):
+            out[name] = None
+            continue
+        first = abs(a - b) / max(abs(b), np.finfo(float).tiny)
+        second = abs(b - c) / max(abs(c), np.finfo(float).tiny)
+        ratio = min(second / first, TAIL_RATIO_CAP) if first > ROUNDOFF_FLOOR else 0.0
+        out[name] = float(max(first / (1.0 - ratio), ROUNDOFF_FLOOR))
+    return out
+
+
+def _largest(*gains) -> float:
+    return float(max(np.max(np.abs(g)) for g in gains))
+
+
+def gain_note(errors: dict[str, float | None] | None) -> str:
+    """The accuracy line's phrase for the DC gains' estimates ('' when there are none)."""
+    if not errors:
+        return ""
+    known = {k: v for k, v in errors.items() if v is not None}
+    zero = [k for k, v in errors.items() if v is None]
+    text = ""
+    if known:
+        name = max(known, key=known.get)
+        text = (f"; DC gains from the same bases: worst estimated relative error "
+                f"{known[name]:.1e} ({name})" if math.isfinite(known[name]) else
+                f"; the DC gain of {name} is not resolved (a basis has no static gain)")
+    if zero:
+        text += f"; no elastic static response in {', '.join(zero)}"
+    return text

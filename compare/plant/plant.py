@@ -9,6 +9,7 @@ assumed modes, simplified or full; FE reduced to its lowest free-hub modes), alw
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -18,6 +19,8 @@ import numpy as np
 from compare.plant.estimates import (
     FE_ROUNDOFF_FACTOR,
     TAIL_RATIO_CAP,
+    gain_note,
+    gain_tail_errors,
     relative_errors,
     tail_errors,
 )
@@ -150,14 +153,14 @@ class Plant:
         A constant torque spins the free hub up at ``α = τ/J``: the hub angle grows as
         ``τ t²/2J`` (the rigid-body double integrator, pole pair at 0) while the beam settles
         to the quasi-static deflection of that uniform acceleration. The gain returned is
-        ``−C_e A_e⁻¹ B_e`` on the elastic states: for the tip deflection and the root moment
-        it is the exact ``lim_{s→0} G(s)`` (the rigid mode does not move the beam, so they
-        have no pole at 0); for the hub angle and rate it is the elastic part that rides on
-        the ``1/(J s²)`` rigid term. In the full model spinning (Ω0 > 0) the Coriolis terms
-        couple the rigid mode to the axial field: the assumed-mode plant's ``(K, M)`` rigid
-        mode is not decoupled and this is the gain with the hub rate held (4.5e-6 off the
-        tip's static limit at 1 rad/s, 1.1e-4 at 5); the FE full plant's rigid mode is its
-        exact Jordan pair, and this is the exact limit of the elastic part.
+        the constant term ``G₀`` of ``G(s) = R₂/s² + R₁/s + G₀ + …`` at s = 0, taken with the
+        rigid mode's Jordan pair (:mod:`compare.plant.static_gain`): for the tip deflection
+        and the root moment the exact ``lim_{s→0} G(s)`` (the rigid mode does not move the
+        beam, so they have no pole at 0); for the hub angle and rate the elastic part that
+        rides on the rigid terms. Spinning, the full model's Coriolis terms couple the rigid
+        mode of ``(K, M)`` to the axial field; holding its states at zero instead (as the
+        elastic states alone, ``−C_e A_e⁻¹ B_e``, would) was 4.5e-6 off the tip's static
+        limit at 1 rad/s and 1.1e-4 at 5.
 
         Returns
         -------
@@ -165,20 +168,24 @@ class Plant:
             Output name → gain (output unit per N·m); None for every output when an elastic
             ω² is exactly zero (at a critical speed the static gain is unbounded).
         """
-        order = self.A.shape[0] // 2
-        elastic = np.r_[1:order, order + 1:2 * order]
-        a = self.A[np.ix_(elastic, elastic)]
-        try:
-            gain = -self.C[:, elastic] @ np.linalg.solve(a, self.B[elastic])
-        except np.linalg.LinAlgError:
+        from compare.plant.static_gain import elastic_dc_gain
+
+        found = elastic_dc_gain(self.A, self.B, self.C)
+        if found is None:
             return dict.fromkeys(self.output_names)
-        return {name: float(g) for name, g in zip(self.output_names, gain[:, 0], strict=True)}
+        return {name: float(g) for name, g in zip(self.output_names, found[0], strict=True)}
 
     @property
     def rigid_inertia_kg_m2(self) -> float:
-        """``J`` of the rigid-body mode: ``θ → 1/(J s²)`` at low frequency (kg·m²)."""
+        """``J`` of the rigid-body mode: ``θ → 1/(J s²)`` at low frequency (kg·m²); spinning,
+        the full model's ``J* + gᵀK⁻¹g`` (the stretch a spin-up adds,
+        :mod:`compare.plant.static_gain`)."""
+        from compare.plant.static_gain import elastic_dc_gain
+
         order = self.A.shape[0] // 2
-        return float(1.0 / self.B[order, 0] ** 2)
+        found = elastic_dc_gain(self.A, self.B, self.C)
+        weight = self.B[order, 0] if found is None else found[1]
+        return float(1.0 / (self.B[order, 0] * weight))
 
     def frequency_response(self, omega_rad_s: np.ndarray) -> np.ndarray:
         """``G(iω)`` for each output, shape (outputs, len(omega_rad_s)), complex."""
@@ -341,15 +348,19 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
         return np.asarray(amm.frequencies_from_matrices(
             matrices_n, omega, model, hub="free", full=True).eigenvalues_rad2_s2, float)
 
-    def eigenvalues(n: int) -> np.ndarray:
+    def richer_plant(n: int) -> tuple[np.ndarray, np.ndarray | None]:
         richer_matrices = amm.modal_matrices(satellite, n, axial=full)
-        return undamped(richer_matrices, modal_state_space(
-            amm_system(richer_matrices, omega, model, full, names), None,
-            np.zeros((2 if full else 1) * n)))
+        space_n = modal_state_space(amm_system(richer_matrices, omega, model, full, names),
+                                    None, np.zeros((2 if full else 1) * n))
+        return undamped(richer_matrices, space_n), _gains(space_n)
 
     values = undamped(matrices, space)
-    errors, shrinking = tail_errors(values, eigenvalues(richer), eigenvalues(richest),
-                                    nearest=full)
+    (richer_values, richer_gains), (richest_values, richest_gains) = (
+        richer_plant(richer), richer_plant(richest))
+    errors, shrinking = tail_errors(values, richer_values, richest_values, nearest=full)
+    # the static response converges more slowly than the poles (a load, not an eigenvalue:
+    # 1.8e-3 off at n = 5 on the full model at 5 rad/s, where the poles are within 1e-6)
+    gain_errors = gain_tail_errors(names, _gains(space), richer_gains, richest_gains)
     note = "" if shrinking else (
         f"; the gaps to n = {richer} and {richest} do not shrink for every mode (the tail "
         f"is summed with ratio {TAIL_RATIO_CAP}): add modes before trusting these")
@@ -361,13 +372,21 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
                  if effect is None else
                  f"; axial field left out: with it (--full) these modes move by up to "
                  f"{effect:.1e} (relative √|ω²|, same n)")
-    return _plant(space, outputs=names, omega0=omega, route="amm", model=model,
-                  plane=satellite.plane, full=full, assumed_modes=matrices.modes,
-                  elements=None, errors=errors, eigenvalues=values, axial_effect=effect,
-                  accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
-                            f"checked against n = {richer} and {richest}: {_worst(errors)}"
-                            f"{note}; the highest modes of the state are the least accurate"
-                            f"{axial}"))
+    plant = _plant(space, outputs=names, omega0=omega, route="amm", model=model,
+                   plane=satellite.plane, full=full, assumed_modes=matrices.modes,
+                   elements=None, errors=errors, eigenvalues=values, axial_effect=effect,
+                   accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
+                             f"checked against n = {richer} and {richest}: {_worst(errors)}"
+                             f"{note}; the highest modes of the state are the least accurate"
+                             f"{gain_note(gain_errors)}{axial}"))
+    return dataclasses.replace(plant, dc_gain_errors=gain_errors)
+
+
+def _gains(space) -> np.ndarray | None:
+    from compare.plant.static_gain import elastic_dc_gain
+
+    found = elastic_dc_gain(space.A, space.B, space.C)
+    return None if found is None else found[0]
 
 
 def _axial_field_effect(satellite, n: int, omega: float, model: str,
