@@ -85,4 +85,26 @@ def test_simplified_plant_gains_carry_estimates_too():
     for name in ("hub_angle", "tip_deflection"):
         true_error = abs(plant.dc_gain()[name] / fine.dc_gain()[name] - 1.0)
         assert plant.dc_gain_errors[name] >= true_error
-    assert "DC gains from the same bases" in plant.accuracy
+    assert "DC gains: worst estimated relative error" in plant.accuracy
+
+
+@functools.cache
+def _amm_reference(omega: float):
+    # assumed modes on n = 60: hub-angle and tip gains within 2e-8 (their own estimates)
+    return linearize_amm(SAT, omega, "foam", modes=60, outputs=OUTPUTS)
+
+
+@pytest.mark.parametrize("omega, elements, modes", [(1.0, 12, 5), (1.0, 104, 5),
+                                                    (5.0, 24, 5), (5.0, 104, 5)])
+def test_fe_simplified_dc_gain_estimates_cover_mesh_and_truncation(omega, elements, modes):
+    # measured: estimate/true 1.0–2.3 (the dropped modes' share is measured, so a
+    # truncation-dominated estimate sits at 1.0 plus the mesh part)
+    plant = linearize_fe(fe_beam(PAPER_SCENE, "in"), PAPER_SCENE.hub_inertia, omega, "foam",
+                         modes=modes, elements=elements, outputs=OUTPUTS)
+    reference = _amm_reference(omega)
+    assert plant.dc_gain_errors["hub_rate"] is None
+    for name in ("hub_angle", "tip_deflection"):
+        true_error = abs(plant.dc_gain()[name] / reference.dc_gain()[name] - 1.0)
+        known = reference.dc_gain_errors[name]  # the truth is known to this
+        assert true_error > 10 * known
+        assert true_error - known <= plant.dc_gain_errors[name] <= 10.0 * true_error

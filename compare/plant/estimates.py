@@ -134,7 +134,7 @@ def gain_note(errors: dict[str, float | None] | None) -> str:
     text = ""
     if known:
         name = max(known, key=known.get)
-        text = (f"; DC gains from the same bases: worst estimated relative error "
+        text = (f"; DC gains: worst estimated relative error "
                 f"{known[name]:.1e} ({name})" if math.isfinite(known[name]) else
                 f"; the DC gain of {name} is not resolved (a basis has no static gain)")
     if zero:

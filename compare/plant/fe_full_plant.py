@@ -26,7 +26,8 @@ from compare.plant.plant import Plant, _plant, check_damping
 from compare.selection.records import ROUNDOFF_FLOOR
 from compare.selection.richardson import check_meshes, coarse_then_fine, error_from_gaps
 
-__all__ = ["linearize_fe_full", "MAX_DENSE_ELEMENTS", "GAIN_ROUNDOFF_FACTOR"]
+__all__ = ["linearize_fe_full", "MAX_DENSE_ELEMENTS", "GAIN_ROUNDOFF_FACTOR", "GAIN_ORDER_RANGE",
+           "relative_gain_errors", "gain_mesh_error"]
 
 MAX_DENSE_ELEMENTS = 400
 """The simplified FE plant's mesh cap (``compare.plant.plant``), kept for the full one: the
@@ -51,7 +52,7 @@ def _system(beam, hub_inertia: float, omega: float, model: str, elements: int,
                           names)
 
 
-def _relative_gain_errors(gain: np.ndarray, reference: np.ndarray) -> np.ndarray:
+def relative_gain_errors(gain: np.ndarray, reference: np.ndarray) -> np.ndarray:
     """|a − b| / |b| per output; 0 where both are zero (an output with no elastic DC part)."""
     gap = np.abs(gain - reference)
     scale = np.abs(reference)
@@ -82,7 +83,7 @@ root moment EI v''(0) converges like h² only asymptotically and slower before (
 read 0.95 of the true error."""
 
 
-def _gain_mesh_error(elements: int, meshes: tuple[int, int], gap: np.ndarray,
+def gain_mesh_error(elements: int, meshes: tuple[int, int], gap: np.ndarray,
                      gap_next: np.ndarray) -> np.ndarray:
     """:func:`compare.selection.richardson.error_from_gaps` with :data:`GAIN_ORDER_RANGE`."""
     first, second = meshes
@@ -168,13 +169,13 @@ def linearize_fe_full(beam, hub_inertia_kg_m2: float, omega: float, model: str, 
     kept_gain = -space.C[:, elastic] @ np.linalg.solve(space.A[np.ix_(elastic, elastic)],
                                                        space.B[elastic])[:, 0]
     unreduced = [unreduced_dc_gain(s) for s in [system, *checks]]
-    truncation = _relative_gain_errors(kept_gain, unreduced[0])
-    gain_gap = _relative_gain_errors(*coarse_then_fine(unreduced[0], unreduced[1], elements,
+    truncation = relative_gain_errors(kept_gain, unreduced[0])
+    gain_gap = relative_gain_errors(*coarse_then_fine(unreduced[0], unreduced[1], elements,
                                                        meshes[0]))
-    gain_gap_next = _relative_gain_errors(*coarse_then_fine(unreduced[1], unreduced[2],
+    gain_gap_next = relative_gain_errors(*coarse_then_fine(unreduced[1], unreduced[2],
                                                             *meshes))
     finite = np.isfinite(gain_gap) & np.isfinite(gain_gap_next)
-    mesh_error = np.where(finite, _gain_mesh_error(
+    mesh_error = np.where(finite, gain_mesh_error(
         elements, meshes, np.where(finite, gain_gap, 1.0),
         np.where(finite, gain_gap_next, 1.0)), np.inf)
     # an output with no elastic static response (the hub rate; the stretch, which only the

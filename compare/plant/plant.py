@@ -482,12 +482,10 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     # (docs/guide/accuracy.md)
     meshes = check_meshes(ops.elements, int(modes), limit=_MAX_DENSE_ELEMENTS)
 
-    def eigenvalues(elements: int) -> np.ndarray:
-        return modal_state_space(fe_system(fem_beam.assemble(beam, elements),
-                                           float(hub_inertia_kg_m2), omega, model, names),
-                                 int(modes), np.zeros(int(modes))).eigenvalues_rad2_s2
-
-    check, further = (eigenvalues(m) for m in meshes)
+    check_systems = [fe_system(fem_beam.assemble(beam, m), float(hub_inertia_kg_m2), omega,
+                               model, names) for m in meshes]
+    check, further = (modal_state_space(s, int(modes), np.zeros(int(modes))).eigenvalues_rad2_s2
+                      for s in check_systems)
     gap = np.array(relative_errors(*coarse_then_fine(space.eigenvalues_rad2_s2, check,
                                                      ops.elements, meshes[0])))
     gap_next = np.array(relative_errors(*coarse_then_fine(check, further, *meshes)))
@@ -499,12 +497,20 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                                    np.where(np.isfinite(gap_next), gap_next, 1.0))
     errors = tuple(max(float(e), ROUNDOFF_FLOOR) + roundoff if np.isfinite(g) else math.inf
                    for e, g in zip(extrapolated, gap, strict=True))
-    return _plant(space, outputs=names, omega0=omega, route="fe", model=model,
-                  plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
-                  errors=errors,
-                  accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, Richardson against "
-                            f"NE = {meshes[0]} and {meshes[1]}, eigenvalues ~h^p with p "
-                            f"observed in [2, 4]): {_worst(errors)}{capped}; modal "
-                            f"truncation to {modes} elastic modes: the response above the "
-                            "highest kept frequency is missing; axial field left out, not "
-                            "measured on this route (--method amm measures it)"))
+    from compare.plant.fe_gains import fe_gain_errors
+
+    gain_errors, share = fe_gain_errors([system, *check_systems], int(modes), ops.elements,
+                                        meshes, names)
+    dropped = ("" if share is None else f", and {share:.1e} of the DC gain (measured "
+               "against every mode of this mesh)")
+    plant = _plant(space, outputs=names, omega0=omega, route="fe", model=model,
+                   plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
+                   errors=errors,
+                   accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, Richardson against "
+                             f"NE = {meshes[0]} and {meshes[1]}, eigenvalues ~h^p with p "
+                             f"observed in [2, 4]): {_worst(errors)}{capped}; modal "
+                             f"truncation to {modes} elastic modes: the response above the "
+                             f"highest kept frequency is missing{dropped}"
+                             f"{gain_note(gain_errors)}; axial field left out, not "
+                             "measured on this route (--method amm measures it)"))
+    return dataclasses.replace(plant, dc_gain_errors=gain_errors)

@@ -28,7 +28,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-__all__ = ["SecondOrderSystem", "ModalStateSpace", "modal_state_space"]
+__all__ = ["SecondOrderSystem", "ModalStateSpace", "modal_state_space", "modal_sum_gain"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -137,3 +137,20 @@ def modal_state_space(system: SecondOrderSystem, keep: int | None,
     d = np.zeros((c.shape[0], 1))
     return ModalStateSpace(A=a, B=b, C=c, D=d, eigenvalues_rad2_s2=values,
                            damping=np.asarray(damping, float), modal_gyroscopic=gyroscopic)
+
+
+def modal_sum_gain(system: SecondOrderSystem, keep: int | None = None) -> np.ndarray:
+    """The elastic DC gain of a system without gyroscopic terms (the simplified model),
+    torque → each output, as the sum over its lowest ``keep`` elastic modes (None: all)
+    of ``(output · φ_k)(φ_kᵀ b) / ω_k²`` (output unit per N·m).
+
+    The rigid mode is decoupled there, so this is the constant term of the transfer function
+    at s = 0 (:mod:`compare.plant.static_gain`); with every mode it is the unreduced
+    system's, which a truncated plant's gain is measured against. The ω_k² are the Rayleigh
+    quotients of :func:`modal_state_space` (factored energies): a sum of modal terms, not a
+    solve with the assembled stiffness, whose condition grows like NE⁴.
+    """
+    values, shapes = _elastic_modes(system)
+    keep = values.size if keep is None else keep
+    values, shapes = values[:keep], shapes[:, :keep]
+    return system.output_displacement @ (shapes @ ((shapes.T @ system.torque_vector) / values))
