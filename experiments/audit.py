@@ -143,7 +143,7 @@ def free_ref(scene: Scene, plane: str, model: str, speeds, count: int, full: boo
     """Free-hub truth: the FE plant (hub degree of freedom added to the mesh) from 200 and
     400 elements, Richardson h⁴; for the full model (no FE plant) assumed modes at n = 120.
     (Assumed modes converge as n⁻³ with a tip mass: n = 120 is still 3e-7 off there.)"""
-    from compare.plant.plant import linearize_fe
+    from compare.plant import linearize_fe
 
     if full or scene.sections is not None or scene.tip_rotary_inertia or scene.tip_offset \
             or count > 10:

@@ -123,7 +123,7 @@ def test_fe_plant_with_many_modes_caps_its_default_mesh_instead_of_refusing():
     # mesh is capped at the dense solve's 400 and estimated. Truth: assumed modes, n = 120,
     # free hub (amm.frequencies; the paper's beam converges fast without a tip mass).
     import fem_beam
-    from compare.plant.plant import linearize_fe
+    from compare.plant import linearize_fe
 
     plant = linearize_fe(fem_beam.PAPER_BEAM, SAT.hub_inertia, 5.0, "foam", modes=20)
     assert plant.elements == 400 and "capped" in plant.accuracy

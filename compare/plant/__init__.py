@@ -4,12 +4,12 @@ Assembly from either route lives here, where ``amm`` and ``fem_beam`` meet; see
 ``docs/guide/linearize.md``.
 """
 
+from compare.plant.fe_plant import linearize_fe
 from compare.plant.plant import (
     DEFAULT_OUTPUTS,
     OUTPUTS,
     Plant,
     linearize_amm,
-    linearize_fe,
 )
 
 __all__ = ["DEFAULT_OUTPUTS", "OUTPUTS", "Plant", "linearize_amm", "linearize_fe"]

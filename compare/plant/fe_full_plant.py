@@ -109,7 +109,7 @@ def linearize_fe_full(beam, hub_inertia_kg_m2: float, omega: float, model: str, 
                       damping: float | Sequence[float], names: tuple[str, ...]) -> Plant:
     """The full FE plant on ``elements`` elements, ``modes`` gyroscopic modes kept.
 
-    Called by :func:`compare.plant.plant.linearize_fe` once it has checked the inputs and
+    Called by :func:`compare.plant.fe_plant.linearize_fe` once it has checked the inputs and
     chosen the mesh (``capped``: the note it adds when the mesh rule was capped).
 
     Parameters
