@@ -177,9 +177,18 @@ def plant_section(quick: bool = False, omega0_rad_s: float = 1.0,
                                            fe.eigenvalue_errors, strict=True), start=1):
         lines.append(f"| {k} | {a:.8g} | {ea:.1e} | {f:.8g} | {ef:.1e} | "
                      f"{abs(a - f) / f:.1e} |")
+    gain_errors = {"amm": am.dc_gain_errors or {}, "fe": fe.dc_gain_errors or {}}
+    tip = {route: (gains[route]["tip_deflection"],
+                   gain_errors[route].get("tip_deflection")) for route in gains}
+
+    def tip_text(route: str) -> str:
+        value, error = tip[route]
+        return f"{value:.8g} m" + ("" if error is None else f" (est. rel. error {error:.1e})")
+
     lines += ["", "DC gain with the rigid-body mode removed (per N·m): tip deflection "
-              f"AMM {gains['amm']['tip_deflection']:.8g} m, FE {gains['fe']['tip_deflection']:.8g}"
-              " m; the hub angle rides on the rigid-body term 1/(J s²), J = "
+              f"AMM {tip_text('amm')}, FE {tip_text('fe')} (the AMM gain from its richer "
+              "bases, the FE one the dropped modes' share plus the mesh error); the hub angle "
+              "rides on the rigid-body term 1/(J s²), J = "
               f"{am.rigid_inertia_kg_m2:.6g} kg·m².", "",
               "![Tracked Campbell diagram](campbell_tracked.png)", "",
               "Per-rev crossings (FE): " + "; ".join(
@@ -192,6 +201,7 @@ def plant_section(quick: bool = False, omega0_rad_s: float = 1.0,
         "amm_estimated_errors_rel": list(am.eigenvalue_errors),
         "fe_estimated_errors_rel": list(fe.eigenvalue_errors),
         "dc_gain": gains,
+        "dc_gain_errors_rel": gain_errors,
         "crossings_fe": [{"order": c.order, "mode": c.mode, "omega_rad_s": c.omega_rad_s,
                           "frequency_hz": c.frequency_hz} for c in tracked[0].crossings],
         "bode": {label: {"omega_rad_s": d.omega_rad_s.tolist(),
