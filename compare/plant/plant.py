@@ -9,16 +9,24 @@ assumed modes, simplified or full; FE reduced to its lowest free-hub modes), alw
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
-from compare.selection.records import ROUNDOFF_FLOOR
-from compare.selection.richardson import check_meshes, coarse_then_fine, error_from_gaps
+from compare.plant.estimates import (
+    FE_ROUNDOFF_FACTOR,
+    TAIL_RATIO_CAP,
+    gain_note,
+    gain_tail_errors,
+    relative_errors,
+    tail_errors,
+)
+from compare.plant.estimates import worst as _worst
 
-__all__ = ["Plant", "OUTPUTS", "DEFAULT_OUTPUTS", "linearize_amm", "linearize_fe",
+__all__ = ["Plant", "OUTPUTS", "DEFAULT_OUTPUTS", "linearize_amm",
            "relative_errors", "tail_errors", "richer_assumed_modes", "FE_ROUNDOFF_FACTOR",
            "check_outputs", "check_damping"]
 
@@ -32,11 +40,6 @@ OUTPUTS: dict[str, str] = {
 """Every output a plant can have, with its unit (perturbations about the steady spin)."""
 
 DEFAULT_OUTPUTS = ("hub_angle", "hub_rate", "tip_deflection")
-
-_MAX_DENSE_ELEMENTS = 400
-"""The free-hub FE modes come from a dense solve of the assembled matrices, whose round-off
-grows like NE⁴ (``fem_beam.modal``): the tip DC gain drifts by 1.6e-8 at NE = 160 and 1.2e-7 at
-320 (measured); beyond 400 the plant would be less accurate than the mesh is fine."""
 
 _STABILITY_TOLERANCE = 1e-9
 """Re s above this fraction of the largest |s| counts as growth (round-off is ~1e-16 |s|)."""
@@ -123,6 +126,7 @@ class Plant:
     eigenvalue_errors: tuple[float, ...]
     accuracy: str
     axial_field_effect: float | None = None
+    dc_gain_errors: dict[str, float | None] | None = None
 
     @property
     def elastic_frequencies_hz(self) -> tuple[float | None, ...]:
@@ -142,11 +146,14 @@ class Plant:
         A constant torque spins the free hub up at ``α = τ/J``: the hub angle grows as
         ``τ t²/2J`` (the rigid-body double integrator, pole pair at 0) while the beam settles
         to the quasi-static deflection of that uniform acceleration. The gain returned is
-        ``−C_e A_e⁻¹ B_e`` on the elastic states: for the tip deflection and the root moment
-        it is the exact ``lim_{s→0} G(s)`` (the rigid mode does not move the beam, so they
-        have no pole at 0); for the hub angle and rate it is the elastic part that rides on
-        the ``1/(J s²)`` rigid term. In the full model spinning (Ω0 > 0) the Coriolis terms
-        couple the rigid mode to the axial field and this is the gain with the hub rate held.
+        the constant term ``G₀`` of ``G(s) = R₂/s² + R₁/s + G₀ + …`` at s = 0, taken with the
+        rigid mode's Jordan pair (:mod:`compare.plant.static_gain`): for the tip deflection
+        and the root moment the exact ``lim_{s→0} G(s)`` (the rigid mode does not move the
+        beam, so they have no pole at 0); for the hub angle and rate the elastic part that
+        rides on the rigid terms. Spinning, the full model's Coriolis terms couple the rigid
+        mode of ``(K, M)`` to the axial field; holding its states at zero instead (as the
+        elastic states alone, ``−C_e A_e⁻¹ B_e``, would) was 4.5e-6 off the tip's static
+        limit at 1 rad/s and 1.1e-4 at 5.
 
         Returns
         -------
@@ -154,20 +161,24 @@ class Plant:
             Output name → gain (output unit per N·m); None for every output when an elastic
             ω² is exactly zero (at a critical speed the static gain is unbounded).
         """
-        order = self.A.shape[0] // 2
-        elastic = np.r_[1:order, order + 1:2 * order]
-        a = self.A[np.ix_(elastic, elastic)]
-        try:
-            gain = -self.C[:, elastic] @ np.linalg.solve(a, self.B[elastic])
-        except np.linalg.LinAlgError:
+        from compare.plant.static_gain import elastic_dc_gain
+
+        found = elastic_dc_gain(self.A, self.B, self.C)
+        if found is None:
             return dict.fromkeys(self.output_names)
-        return {name: float(g) for name, g in zip(self.output_names, gain[:, 0], strict=True)}
+        return {name: float(g) for name, g in zip(self.output_names, found[0], strict=True)}
 
     @property
     def rigid_inertia_kg_m2(self) -> float:
-        """``J`` of the rigid-body mode: ``θ → 1/(J s²)`` at low frequency (kg·m²)."""
+        """``J`` of the rigid-body mode: ``θ → 1/(J s²)`` at low frequency (kg·m²); spinning,
+        the full model's ``J* + gᵀK⁻¹g`` (the stretch a spin-up adds,
+        :mod:`compare.plant.static_gain`)."""
+        from compare.plant.static_gain import elastic_dc_gain
+
         order = self.A.shape[0] // 2
-        return float(1.0 / self.B[order, 0] ** 2)
+        found = elastic_dc_gain(self.A, self.B, self.C)
+        weight = self.B[order, 0] if found is None else found[1]
+        return float(1.0 / (self.B[order, 0] * weight))
 
     def frequency_response(self, omega_rad_s: np.ndarray) -> np.ndarray:
         """``G(iω)`` for each output, shape (outputs, len(omega_rad_s)), complex."""
@@ -220,78 +231,6 @@ def _verdict(poles: np.ndarray, eigenvalues: np.ndarray, model: str
         return False, growth, (f"UNSTABLE: {kind}, {divergent} mode(s) with ω² < 0, growth "
                                f"rate {growth:.6g} 1/s")
     return False, growth, f"UNSTABLE: flutter, growth rate {growth:.6g} 1/s"
-
-
-FE_ROUNDOFF_FACTOR = 4.0
-"""Round-off of the FE plant's poles, relative √ω², as a multiple of ε·NE²: the energies are
-evaluated in factored form (error ~ε·NE²), the vectors come from a dense solve. Measured against
-the assumed-mode plant on 60 modes at 1 rad/s: 3.3e-12 at NE = 200, 7.8e-11 at NE = 400
-(ε·NE² = 8.9e-12 and 3.6e-11)."""
-
-
-def _matched(values: np.ndarray, reference: np.ndarray, nearest: bool) -> np.ndarray:
-    """The reference's entry for each value: the same rank, or the closest √|ω²|."""
-    if not nearest:
-        return reference[:values.size]
-    roots = np.sqrt(np.abs(reference))
-    return reference[[int(np.argmin(np.abs(roots - math.sqrt(abs(v))))) for v in values]]
-
-
-def relative_errors(values, reference, divisor: float = 1.0,
-                    nearest: bool = False) -> tuple[float, ...]:
-    """|√|a| − √|b|| / √|b| mode by mode, divided by ``divisor``: a plant's error estimate
-    against a richer one.
-
-    Ranks are matched (mode k against the reference's mode k), which is right for nested
-    bases of one field. With ``nearest`` each mode is matched to the reference's closest
-    √|ω²| instead: the full model interleaves bending and axial modes, and a richer basis
-    adds bending modes below the axial ones, so rank k is a different mode there.
-    """
-    values = np.asarray(values, float)
-    reference = _matched(values, np.asarray(reference, float), nearest)
-    a, b = np.sqrt(np.abs(values)), np.sqrt(np.abs(reference))
-    flipped = np.sign(values) != np.sign(reference)
-    gap = np.abs(a - b) / np.maximum(b, np.finfo(float).tiny) / divisor
-    # no estimate below the eigen-solvers' round-off is claimed; a mode that changes between
-    # stable and divergent is wrong in kind, not in digits
-    return tuple(float(g) for g in np.where(flipped, np.inf, np.maximum(gap, ROUNDOFF_FLOOR)))
-
-
-TAIL_RATIO_CAP = 0.9
-"""Largest ratio of successive gaps the geometric tail is summed with (estimate ≤ 10× the
-first gap); a larger one means the gaps do not shrink and the accuracy line says so."""
-
-
-def tail_errors(values, richer, richest, nearest: bool = False
-                ) -> tuple[tuple[float, ...], bool]:
-    """Each mode's relative error from three nested bases n < n' < n'': the gaps
-    d1 = |λ_n − λ_n'| and d2 = |λ_n' − λ_n''| summed as a geometric tail, d1 / (1 − d2/d1).
-
-    The gap d1 alone leaves out the richer basis' own error: where the modes converge slowly
-    (coarse bases at high spin) it read 0.53 of the true error. Returns the estimates and
-    whether every resolved mode's gaps shrank (ratio ≤ :data:`TAIL_RATIO_CAP`).
-    """
-    values = np.asarray(values, float)
-    richer = np.asarray(richer, float)
-    first = np.array(relative_errors(values, richer, nearest=nearest))
-    partner = _matched(values, richer, nearest)
-    second = np.array(relative_errors(partner, richest, nearest=nearest))
-    resolved = first > ROUNDOFF_FLOOR
-    ratio = np.where(resolved, second / np.where(resolved, first, 1.0), 0.0)
-    shrinking = bool(np.all(ratio[resolved & np.isfinite(first)] <= TAIL_RATIO_CAP))
-    estimate = first / (1.0 - np.minimum(ratio, TAIL_RATIO_CAP))
-    # a mode whose stability the richest basis contradicts is not resolved either
-    estimate = np.where(np.isinf(second) & resolved, np.inf, estimate)
-    estimate = np.where(np.isinf(first), np.inf, np.maximum(estimate, ROUNDOFF_FLOOR))
-    return tuple(float(e) for e in estimate), shrinking
-
-
-def _worst(errors: tuple[float, ...]) -> str:
-    k = int(np.argmax(errors))
-    if math.isinf(errors[k]):
-        return (f"mode {k + 1} is stable on one model and divergent on the other: its "
-                "stability is not resolved")
-    return f"worst estimated relative error of √|ω²| {errors[k]:.1e} (mode {k + 1})"
 
 
 def _plant(space, *, outputs, omega0, route, model, plane, full, assumed_modes, elements,
@@ -402,15 +341,19 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
         return np.asarray(amm.frequencies_from_matrices(
             matrices_n, omega, model, hub="free", full=True).eigenvalues_rad2_s2, float)
 
-    def eigenvalues(n: int) -> np.ndarray:
+    def richer_plant(n: int) -> tuple[np.ndarray, np.ndarray | None]:
         richer_matrices = amm.modal_matrices(satellite, n, axial=full)
-        return undamped(richer_matrices, modal_state_space(
-            amm_system(richer_matrices, omega, model, full, names), None,
-            np.zeros((2 if full else 1) * n)))
+        space_n = modal_state_space(amm_system(richer_matrices, omega, model, full, names),
+                                    None, np.zeros((2 if full else 1) * n))
+        return undamped(richer_matrices, space_n), _gains(space_n)
 
     values = undamped(matrices, space)
-    errors, shrinking = tail_errors(values, eigenvalues(richer), eigenvalues(richest),
-                                    nearest=full)
+    (richer_values, richer_gains), (richest_values, richest_gains) = (
+        richer_plant(richer), richer_plant(richest))
+    errors, shrinking = tail_errors(values, richer_values, richest_values, nearest=full)
+    # the static response converges more slowly than the poles (a load, not an eigenvalue:
+    # 1.8e-3 off at n = 5 on the full model at 5 rad/s, where the poles are within 1e-6)
+    gain_errors = gain_tail_errors(names, _gains(space), richer_gains, richest_gains)
     note = "" if shrinking else (
         f"; the gaps to n = {richer} and {richest} do not shrink for every mode (the tail "
         f"is summed with ratio {TAIL_RATIO_CAP}): add modes before trusting these")
@@ -422,13 +365,21 @@ def linearize_amm(satellite, omega_rad_s: float, model: str = "foam", *, modes: 
                  if effect is None else
                  f"; axial field left out: with it (--full) these modes move by up to "
                  f"{effect:.1e} (relative √|ω²|, same n)")
-    return _plant(space, outputs=names, omega0=omega, route="amm", model=model,
-                  plane=satellite.plane, full=full, assumed_modes=matrices.modes,
-                  elements=None, errors=errors, eigenvalues=values, axial_effect=effect,
-                  accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
-                            f"checked against n = {richer} and {richest}: {_worst(errors)}"
-                            f"{note}; the highest modes of the state are the least accurate"
-                            f"{axial}"))
+    plant = _plant(space, outputs=names, omega0=omega, route="amm", model=model,
+                   plane=satellite.plane, full=full, assumed_modes=matrices.modes,
+                   elements=None, errors=errors, eigenvalues=values, axial_effect=effect,
+                   accuracy=(f"assumed-mode truncation, n = {matrices.modes} per field, "
+                             f"checked against n = {richer} and {richest}: {_worst(errors)}"
+                             f"{note}; the highest modes of the state are the least accurate"
+                             f"{gain_note(gain_errors)}{axial}"))
+    return dataclasses.replace(plant, dc_gain_errors=gain_errors)
+
+
+def _gains(space) -> np.ndarray | None:
+    from compare.plant.static_gain import elastic_dc_gain
+
+    found = elastic_dc_gain(space.A, space.B, space.C)
+    return None if found is None else found[0]
 
 
 def _axial_field_effect(satellite, n: int, omega: float, model: str,
@@ -450,96 +401,3 @@ def richer_assumed_modes(n: int) -> int:
     """The basis an n-mode plant is checked against: 2n, at most n + 50 (the spectral
     selector's check; the cap keeps a 200-mode plant's check affordable)."""
     return min(2 * n, n + 50)
-
-
-def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str = "foam", *,
-                 modes: int = 5, elements: int | None = None,
-                 damping: float | Sequence[float] = 0.0,
-                 outputs: Sequence[str] | None = None, full: bool = False) -> Plant:
-    """The FE plant: free-hub FE system truncated to its ``modes`` lowest elastic modes.
-
-    Parameters
-    ----------
-    beam : fem_beam.Beam
-        One beam of the satellite (the two beams deform anti-symmetrically).
-    hub_inertia_kg_m2 : float
-        Rigid hub inertia J_h (kg·m²), > 0.
-    omega_rad_s, model, damping, outputs
-        As in :func:`linearize_amm`.
-    modes : int
-        Elastic modes kept, >= 1.
-    elements : int, optional
-        Mesh size, 1 … 400; default the mesh ``fem_beam`` converges to 1e-6 for ``modes``
-        modes at Ω0 (hub prescribed), at least 16 and at most 400 (then said in
-        ``accuracy``; the estimates are that mesh's).
-    full : bool
-        Reserved for the extensible FE model; only False is available today.
-
-    Returns
-    -------
-    Plant
-    """
-    import fem_beam
-    from compare.plant.fe_route import fe_system
-    from compare.plant.second_order import modal_state_space
-
-    omega = _check_common(omega_rad_s, model)
-    if full is not False:
-        raise ValueError("full=True is not available for the FE route yet (use the amm "
-                         "route for the full model)")
-    if not (isinstance(hub_inertia_kg_m2, (int, float)) and math.isfinite(hub_inertia_kg_m2)
-            and hub_inertia_kg_m2 > 0):
-        raise ValueError(f"hub inertia must be finite and > 0 (kg·m²), got "
-                         f"{hub_inertia_kg_m2!r}")
-    if isinstance(modes, bool) or not isinstance(modes, (int, np.integer)) or modes < 1:
-        raise ValueError(f"modes must be an integer >= 1, got {modes!r}")
-    names = check_outputs(outputs, full)
-    capped = ""
-    if elements is None:
-        wanted = max(16, fem_beam.choose_elements(beam, model, omega, int(modes), 1e-6)
-                     .elements)
-        # many modes want a finer mesh than the dense solve takes: the largest it takes
-        # answers, estimated (refusing named an --elements the user never gave)
-        if wanted > _MAX_DENSE_ELEMENTS:
-            capped = (f"; the mesh rule asks NE = {wanted} for 1e-6 on {modes} modes, "
-                      f"beyond the dense free-hub solve's {_MAX_DENSE_ELEMENTS}: capped there "
-                      "(the estimate is this mesh's)")
-        elements = min(wanted, _MAX_DENSE_ELEMENTS)
-    if isinstance(elements, bool) or not isinstance(elements, (int, np.integer)) or \
-            not 1 <= elements <= _MAX_DENSE_ELEMENTS:
-        raise ValueError(f"elements must be an integer in [1, {_MAX_DENSE_ELEMENTS}] for the "
-                         f"dense free-hub solve, got {elements!r}")
-    ops = fem_beam.assemble(beam, elements)
-    system = fe_system(ops, float(hub_inertia_kg_m2), omega, model, names)
-    space = modal_state_space(system, int(modes), check_damping(damping, int(modes)))
-    # Richardson (eigenvalues ~h^p, p observed in [2, 4]) against ⌊NE/2⌋ and ⌊NE/4⌋ elements,
-    # or 2 NE and 4 NE for a mesh whose quarter cannot hold the kept modes
-    # (docs/guide/accuracy.md)
-    meshes = check_meshes(ops.elements, int(modes), limit=_MAX_DENSE_ELEMENTS)
-
-    def eigenvalues(elements: int) -> np.ndarray:
-        return modal_state_space(fe_system(fem_beam.assemble(beam, elements),
-                                           float(hub_inertia_kg_m2), omega, model, names),
-                                 int(modes), np.zeros(int(modes))).eigenvalues_rad2_s2
-
-    check, further = (eigenvalues(m) for m in meshes)
-    gap = np.array(relative_errors(*coarse_then_fine(space.eigenvalues_rad2_s2, check,
-                                                     ops.elements, meshes[0])))
-    gap_next = np.array(relative_errors(*coarse_then_fine(check, further, *meshes)))
-    # plus the round-off, which Richardson does not see and which grows like ε·NE²
-    roundoff = FE_ROUNDOFF_FACTOR * np.finfo(float).eps * ops.elements**2
-    # a stability flip (inf) between the answer and its first check leaves it unresolved;
-    # below the eigen-solvers' round-off no estimate is claimed
-    extrapolated = error_from_gaps(ops.elements, meshes, np.where(np.isfinite(gap), gap, 1.0),
-                                   np.where(np.isfinite(gap_next), gap_next, 1.0))
-    errors = tuple(max(float(e), ROUNDOFF_FLOOR) + roundoff if np.isfinite(g) else math.inf
-                   for e, g in zip(extrapolated, gap, strict=True))
-    return _plant(space, outputs=names, omega0=omega, route="fe", model=model,
-                  plane=beam.plane, full=False, assumed_modes=None, elements=ops.elements,
-                  errors=errors,
-                  accuracy=(f"FE mesh NE = {ops.elements} (cubic Hermite, Richardson against "
-                            f"NE = {meshes[0]} and {meshes[1]}, eigenvalues ~h^p with p "
-                            f"observed in [2, 4]): {_worst(errors)}{capped}; modal "
-                            f"truncation to {modes} elastic modes: the response above the "
-                            "highest kept frequency is missing; axial field left out, not "
-                            "measured on this route (--method amm measures it)"))
