@@ -6,15 +6,18 @@ modes' share; and the mesh has its own error. Both are measured, as for the FE f
 unreduced system on the same mesh (every mode's modal sum,
 :func:`compare.plant.second_order.modal_sum_gain`), the unreduced gain's mesh error by
 Richardson on the plant's two check meshes (orders h¹ … h⁴,
-:data:`compare.plant.fe_full_plant.GAIN_ORDER_RANGE`), plus the round-off of the modes the
-sums are made of (the poles' ``4 ε NE²``).
+:data:`compare.plant.fe_full_plant.GAIN_ORDER_RANGE`), plus the round-off of the sums,
+:data:`compare.plant.fe_full_plant.GAIN_ROUNDOFF_FACTOR` ε·NE⁴: the low modes' shapes come from
+a dense solve whose error grows with the stiffness' condition (measured against the
+assumed-mode plant on n = 80 at 1, 1.5 and 2.5 rad/s, NE = 104–400: at most 0.07 ε·NE⁴,
+3.4e-7 of the hub-angle gain at NE = 400, far above the poles' 4 ε·NE², which is all the
+Rayleigh quotients leave of it).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from compare.plant.estimates import FE_ROUNDOFF_FACTOR
 from compare.plant.second_order import SecondOrderSystem, modal_sum_gain
 from compare.selection.richardson import coarse_then_fine
 
@@ -47,7 +50,11 @@ def fe_gain_errors(systems: list[SecondOrderSystem], modes: int, elements: int,
     truncation : float or None
         The largest dropped-mode share among the others (None if there are none).
     """
-    from compare.plant.fe_full_plant import gain_mesh_error, relative_gain_errors
+    from compare.plant.fe_full_plant import (
+        GAIN_ROUNDOFF_FACTOR,
+        gain_mesh_error,
+        relative_gain_errors,
+    )
 
     kept = modal_sum_gain(systems[0], modes)
     unreduced = [modal_sum_gain(s) for s in systems]
@@ -58,7 +65,7 @@ def fe_gain_errors(systems: list[SecondOrderSystem], modes: int, elements: int,
     finite = np.isfinite(gap) & np.isfinite(gap_next)
     mesh = np.where(finite, gain_mesh_error(elements, meshes, np.where(finite, gap, 1.0),
                                             np.where(finite, gap_next, 1.0)), np.inf)
-    roundoff = FE_ROUNDOFF_FACTOR * np.finfo(float).eps * elements**2
+    roundoff = GAIN_ROUNDOFF_FACTOR * np.finfo(float).eps * float(elements) ** 4
     structural = {name for k, name in enumerate(names) if all(u[k] == 0.0 for u in unreduced)}
     errors = {name: (None if name in structural else
                      float(truncation[k] + mesh[k] + roundoff))
