@@ -164,3 +164,11 @@ def test_free_hub_record_names_the_meshes_it_was_checked_against():
     answer = select_spectrum(PAPER_SCENE, "in", "free", "foam", [5.0], 50, 1e-3,
                              elements=150, full=False)
     assert "against NE/2 and NE/4" in answer.model.estimator
+
+
+def test_free_hub_mesh_names_the_count_it_cannot_give(capsys):
+    # it said "modes must be between 1 and 2 for this model", an option the user never gave
+    code = main(["frequencies", "--model", "foam", "--omega", "1", "--hub", "free",
+                 "--elements", "1", "--count", "3"])
+    assert code == 2
+    assert "count must be in [1, 2] on 1 elements, got 3" in capsys.readouterr().err

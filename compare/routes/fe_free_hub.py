@@ -107,6 +107,10 @@ def free_hub_spectrum(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model:
     if why is not None:
         raise ValueError(f"free hub on the mesh route: {why}")
     ops = fem_beam.assemble(beam, elements)
+    if not 1 <= count <= ops.free_dofs.size:
+        # the message of the prescribed hub's route, which names the option the user gave
+        raise ValueError(f"count must be in [1, {ops.free_dofs.size}] on {elements} elements, "
+                         f"got {count}")
     system = fe_system(ops, float(hub_inertia_kg_m2), omega_rad_s, model, ("hub_angle",))
     space = modal_state_space(system, int(count), np.zeros(int(count)))
     return FreeHubSpectrum(omega_rad_s=float(omega_rad_s), model=model, count=int(count),
