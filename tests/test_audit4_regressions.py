@@ -172,3 +172,15 @@ def test_free_hub_mesh_names_the_count_it_cannot_give(capsys):
                  "--elements", "1", "--count", "3"])
     assert code == 2
     assert "count must be in [1, 2] on 1 elements, got 3" in capsys.readouterr().err
+
+
+def test_campbell_table_prints_the_digits_a_tight_tolerance_needs(capsys):
+    # it printed 10 digits whatever the tolerance: at rtol 1e-11 their rounding (up to 5e-10)
+    # was 50 times the tolerance; a twentieth of it needs 13 (compare.output.digits)
+    code = main(["campbell", "--model", "foam", "--omega-max", "2", "--points", "3",
+                 "--rtol", "1e-11"])
+    out = capsys.readouterr().out
+    assert code == 0
+    row = out.strip().splitlines()[-1].split(",")
+    mantissa = row[1].split("e")[0].replace(".", "").lstrip("0")
+    assert len(mantissa) >= 12  # 13 significant digits, a trailing zero dropped at most

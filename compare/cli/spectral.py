@@ -267,17 +267,22 @@ def _campbell(args: argparse.Namespace) -> str:
                      f"and {data.omega_rad_s[step + 1]:.6g} rad/s ({data.labels[mode]}, MAC "
                      f"{data.neighbour_mac[step, mode]:.3f}): refine the speeds there")
     answer = chosen[args.method]
+    from compare.output.digits import significant_digits
+
+    # 10 digits unless the tolerance needs more (below rtol ~1e-9 their rounding would not
+    # be within a twentieth of it)
+    d = significant_digits(answer.tolerance, minimum=10)
     for start, end in data.unstable_ranges_rad_s:
         edges = [w for w in (start, end) if speeds.min() < w < speeds.max()]
         errors = [_edge_model_error(args, answer, w) for w in edges]
-        lines.append(f"unstable: {data.divergence_label} for {start:.10g} to {end:.10g} rad/s"
+        lines.append(f"unstable: {data.divergence_label} for {start:.{d}g} to {end:.{d}g} rad/s"
                      + ("" if not edges or None in errors else
                         f" ({'edges' if len(edges) > 1 else 'edge'} root-found: error <= "
                         f"{2.0 * ROOT_XTOL * max(float(np.max(np.abs(speeds))), 1.0):.1e} "
                         f"rad/s, model error <= {max(errors):.1e} rad/s)"))
     for c in data.crossings:
-        lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.10g} "
-                     f"rad/s ({c.speed_rpm:.10g} rpm), {c.frequency_hz:.10g} Hz"
+        lines.append(f"{c.order}P crossing: {data.labels[c.mode - 1]} at {c.omega_rad_s:.{d}g} "
+                     f"rad/s ({c.speed_rpm:.{d}g} rpm), {c.frequency_hz:.{d}g} Hz"
                      + _crossing_error(c, _crossing_model_error(args, answer, c)))
     if orders and not data.crossings:
         lines.append("no per-rev crossing in the speed range")
@@ -288,7 +293,7 @@ def _campbell(args: argparse.Namespace) -> str:
                      f"difference {worst:.2e} ({other.accuracy})")
     if not (args.csv or args.plot):
         lines.append(",".join(header))
-        lines += [",".join("" if v is None else f"{v:.10g}" for v in row) for row in rows]
+        lines += [",".join("" if v is None else f"{v:.{d}g}" for v in row) for row in rows]
     return "\n".join(lines)
 
 
