@@ -99,7 +99,7 @@ def elastic_dc_gain(a: np.ndarray, b: np.ndarray, c: np.ndarray
         elastic = np.linalg.solve(a + projector, column - projector @ column)
     except np.linalg.LinAlgError:
         return None
-    gain = -(c @ elastic)
+    gain = -(c @ elastic) + 0.0  # + 0.0: no -0.0 in the files for a zero gain
     if not np.all(np.isfinite(gain)):
         return None
     return gain, float(pair.l2 @ column)
