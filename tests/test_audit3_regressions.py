@@ -457,3 +457,29 @@ def test_an_interrupted_pool_ends_its_workers(monkeypatch):
     while multiprocessing.active_children() and time.perf_counter() < deadline:
         time.sleep(0.05)
     assert multiprocessing.active_children() == []
+
+
+@pytest.mark.parametrize("argv", [
+    ["frequencies", "--model", "foam", "--omega", "1_0", "--method", "amm"],
+    ["sweep", "--kind", "frequencies", "--param", "omega=1_0,2", "--out", "sweep", "--workers",
+     "1"]])
+def test_digit_grouping_is_not_a_number(capsys, tmp_path, monkeypatch, argv):
+    # float("1_0") is 10: the typo ran a case at 10 rad/s
+    monkeypatch.chdir(tmp_path)
+    code = main(argv)
+    assert code == 2 and "'1_0'" in capsys.readouterr().err
+    assert not (tmp_path / "sweep").exists()
+
+
+@pytest.mark.parametrize("argv", [
+    ["sweep", "--kind", "frequencies", "--param", "omega=1,2", "--out", "mine.txt/sub",
+     "--workers", "1"],
+    ["report", "--out", "mine.txt/sub"]])
+def test_a_parent_that_is_a_file_is_called_so(capsys, tmp_path, monkeypatch, argv):
+    # it said "folder 'mine.txt' does not exist" of the user's existing file
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "mine.txt").write_text("keep")
+    code = main(argv)
+    err = capsys.readouterr().err
+    assert code == 2 and "'mine.txt' is not a folder" in err
+    assert (tmp_path / "mine.txt").read_text() == "keep"

@@ -47,8 +47,11 @@ class Parser(argparse.ArgumentParser):
 
 
 def real(text: str) -> float:
-    """An option's float value; NaN and infinities are refused naming the option."""
+    """An option's float value; NaN and infinities are refused naming the option, and so is
+    Python's digit grouping (``float("1_0")`` is 10: a typo would run another case)."""
     try:
+        if "_" in text:
+            raise ValueError(text)
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None

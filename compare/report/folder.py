@@ -116,7 +116,7 @@ def prepare_target(out_dir: str | os.PathLike) -> Path:
         raise UsageError(f"--out {user!r} is the file-system root; name a folder for the report")
     if not parent.is_dir():
         raise UsageError(f"--out: the output folder's parent {str(Path(user).parent)!r} "
-                         "does not exist")
+                         + ("is not a folder" if parent.exists() else "does not exist"))
     if not os.access(parent, os.W_OK | os.X_OK):
         raise UsageError(f"--out: the output folder's parent {str(Path(user).parent)!r} "
                          "is not writable")

@@ -70,6 +70,8 @@ class Parameter:
 
 def _number(text: str, option: str) -> float:
     try:
+        if "_" in text:  # float("1_0") is 10: digit grouping would hide a typo
+            raise ValueError(text)
         value = float(text)
     except ValueError:
         raise ValueError(f"--param {option}: {text!r} is not a number") from None

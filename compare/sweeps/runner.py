@@ -187,7 +187,8 @@ def run_sweep(spec: SweepSpec, out_dir: str | Path, workers: int | None = None,
     cases = plan(spec)
     out = Path(out_dir)
     if not out.parent.is_dir():
-        raise ValueError(f"--out: folder {str(out.parent)!r} does not exist")
+        raise ValueError(f"--out: {str(out.parent)!r} is not a folder" if out.parent.exists()
+                         else f"--out: folder {str(out.parent)!r} does not exist")
     created = not out.exists()
     out.mkdir(exist_ok=True)
     done = read_journal(out)
