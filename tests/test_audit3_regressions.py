@@ -483,3 +483,11 @@ def test_a_parent_that_is_a_file_is_called_so(capsys, tmp_path, monkeypatch, arg
     err = capsys.readouterr().err
     assert code == 2 and "'mine.txt' is not a folder" in err
     assert (tmp_path / "mine.txt").read_text() == "keep"
+
+
+@pytest.mark.parametrize("argv", [
+    ["frequencies", "--model", "foam", "--count", "1_0"],
+    ["simulate", "torque", "--model", "foam", "--modes", "1_0"]])
+def test_digit_grouping_is_not_an_integer(capsys, argv):
+    code = main(argv)
+    assert code == 2 and "must be an integer, got '1_0'" in capsys.readouterr().err

@@ -278,7 +278,8 @@ def test_resume_reruns_the_cases_whose_tolerance_changed(tmp_path):
 @pytest.mark.parametrize("argv, message", [
     (["--kind", "frequencies", "--param", "omega=1", "--rtol", "0.5"],
      "--rtol must be in [1e-12, 0.1], got 0.5"),
-    (["--kind", "frequencies", "--param", "omega=1", "--rtol", "nan"], "--rtol must be in"),
+    (["--kind", "frequencies", "--param", "omega=1", "--rtol", "nan"],
+     "argument --rtol: must be a finite number"),
     (["--param", "tau0=1", "--atol-tip", "20"], "--atol-tip must be in [1e-12, 10] m, got 20"),
     (["--param", "tau0=1", "--param", "length=4,8", "--atol-tip", "5"],
      "--atol-tip must be in [1e-12, 4] m"),

@@ -60,6 +60,16 @@ def real(text: str) -> float:
     return value
 
 
+def integer(text: str) -> int:
+    """An option's integer value; digit grouping (``int("1_0")`` is 10) is refused."""
+    try:
+        if "_" in text:
+            raise ValueError(text)
+        return int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
+
+
 # What the machine can do: each bound is where the run would exhaust memory (samples,
 # points) or the size where the route stops being verified (elements, modes, count).
 MAX_MODES = 200
@@ -113,13 +123,13 @@ def route_options(parser: argparse.ArgumentParser, elements: bool = True,
     parser.add_argument("--plane", choices=["in", "out"],
                         help="bending plane, overrides the scene (default in)")
     if elements:
-        parser.add_argument("--elements", type=int, metavar="NE",
+        parser.add_argument("--elements", type=integer, metavar="NE",
                             help="mesh size (default: the smallest meeting --rtol)")
 
 
 def amm_options(parser: argparse.ArgumentParser, hub: bool) -> None:
     """``--modes`` and, where it applies, ``--hub`` and ``--full``."""
-    parser.add_argument("--modes", type=int, metavar="N",
+    parser.add_argument("--modes", type=integer, metavar="N",
                         help="assumed modes per field, amm only (default: fewest meeting --rtol)")
     if hub:
         parser.add_argument("--hub", choices=["prescribed", "free"],

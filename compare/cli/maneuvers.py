@@ -13,6 +13,7 @@ from compare.cli.common import (
     UsageError,
     check_size,
     full_option,
+    integer,
     real,
     scene_of,
 )
@@ -192,9 +193,9 @@ def register(sub: argparse._SubParsersAction) -> None:
             q.add_argument("--period", type=real, default=15.0, help="torque period T (s)")
         q.add_argument("--t-end", type=real, dest="t_end",
                        help="end time (s); default 60 (slew) or 40 (torque)")
-        q.add_argument("--modes", type=int, metavar="N",
+        q.add_argument("--modes", type=integer, metavar="N",
                        help="assumed modes (default: the fewest meeting --atol-tip)")
-        q.add_argument("--atol-tip", type=float, dest="atol_tip", metavar="M",
+        q.add_argument("--atol-tip", type=real, dest="atol_tip", metavar="M",
                        help="tip-deflection tolerance in metres the chosen modes must meet "
                        "(default 1e-6); explicit --modes win and are still estimated")
         full_option(q, "amm")
@@ -206,13 +207,13 @@ def register(sub: argparse._SubParsersAction) -> None:
                        "exactly, the step set by accuracy, not by the fastest mode; compiled: "
                        "DOP853; scipy: solve_ivp's DOP853 (reference); residual: modes above "
                        "--cutoff held quasi-static (simplified model)")
-        q.add_argument("--cutoff", type=float, metavar="RAD_S",
+        q.add_argument("--cutoff", type=real, metavar="RAD_S",
                        help="--integrator residual: highest integrated mode frequency "
                        "(rad/s, default 150)")
-        q.add_argument("--max-steps", type=int, dest="max_steps", metavar="N",
+        q.add_argument("--max-steps", type=integer, dest="max_steps", metavar="N",
                        help="step budget of a run (default 2000000); a run estimated to "
                        "need more is refused, one that uses it up fails (exit 1)")
-        q.add_argument("--samples", type=int, default=1001, help="output samples (>= 400)")
+        q.add_argument("--samples", type=integer, default=1001, help="output samples (>= 400)")
         q.add_argument("--scene", metavar="FILE.toml")
         q.add_argument("--csv", metavar="FILE", help="write the trajectory as CSV")
         q.add_argument("--plot", metavar="FILE.png",

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from compare.cli.common import UsageError, default, only_for, real, scene_of
+from compare.cli.common import UsageError, default, integer, only_for, real, scene_of
 
 __all__ = ["register"]
 
@@ -112,9 +112,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--omega", type=real, default=0.0, metavar="W",
                    help="steady spin Ω0 (rad/s, default 0); past a divergence the plant is "
                    "written and reported unstable")
-    p.add_argument("--modes", type=int, metavar="N",
+    p.add_argument("--modes", type=integer, metavar="N",
                    help="amm: assumed modes per field; fe: elastic modes kept (default 5)")
-    p.add_argument("--elements", type=int, metavar="NE",
+    p.add_argument("--elements", type=integer, metavar="NE",
                    help="fe mesh size (default: converged to 1e-6 for the kept modes)")
     p.add_argument("--full", action="store_true",
                    help="full model with the axial field and Coriolis coupling")

@@ -12,6 +12,7 @@ from compare.cli.common import (
     check_route_sizes,
     check_size,
     full_option,
+    integer,
     only_for,
     real,
     route_options,
@@ -445,7 +446,7 @@ def _mode_list(spectrum: dict) -> str:
 
 
 def _rtol_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--rtol", type=float, metavar="R",
+    parser.add_argument("--rtol", type=real, metavar="R",
                         help="relative tolerance the chosen model must meet (default 1e-6); "
                         "explicit --modes/--elements win and are still estimated")
 
@@ -457,7 +458,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     amm_options(p, hub=True)
     p.add_argument("--model", choices=_MODELS, required=True)
     p.add_argument("--omega", type=real, default=0.0, metavar="W", help="spin speed (rad/s)")
-    p.add_argument("--count", type=int, default=5, metavar="K", help="number of modes")
+    p.add_argument("--count", type=integer, default=5, metavar="K", help="number of modes")
     _rtol_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_frequencies)
@@ -482,10 +483,11 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="speeds as START:STOP:POINTS or a comma-separated list (see --unit)")
     p.add_argument("--omega-max", type=real, metavar="W",
                    help="highest speed of an even sweep from 0 (with --points)")
-    p.add_argument("--points", type=int, metavar="N", help="number of speeds (with --omega-max)")
+    p.add_argument("--points", type=integer, metavar="N",
+                   help="number of speeds (with --omega-max)")
     p.add_argument("--unit", choices=["rad/s", "rpm"], default="rad/s",
                    help="unit of the speeds given and of the plot axis (default rad/s)")
-    p.add_argument("--count", type=int, default=5, metavar="K")
+    p.add_argument("--count", type=integer, default=5, metavar="K")
     _rtol_option(p)
     p.add_argument("--compare", action="store_true",
                    help="also run the other route and draw both (legend names mode and route)")
@@ -501,7 +503,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     route_options(p)
     p.add_argument("--model", choices=_MODELS, default="foam")
     p.add_argument("--omega", type=real, default=0.0, metavar="W")
-    p.add_argument("--count", type=int, default=5, metavar="K")
+    p.add_argument("--count", type=integer, default=5, metavar="K")
     p.add_argument("--vtu", required=True, metavar="FILE.vtu")
     full_option(p)
     _rtol_option(p)

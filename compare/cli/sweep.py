@@ -12,6 +12,8 @@ from compare.cli.common import (
     check_amm_count,
     check_size,
     full_option,
+    integer,
+    real,
 )
 
 __all__ = ["register"]
@@ -173,17 +175,17 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--method", choices=["amm", "fe"], default="amm",
                    help="route of frequency cases (maneuvers are amm)")
     full_option(p, "amm and fe")
-    p.add_argument("--rtol", type=float, metavar="R",
+    p.add_argument("--rtol", type=real, metavar="R",
                    help="frequency cases: relative tolerance the chosen model must meet "
                    "(default 1e-6); a swept or given modes/elements wins and is still "
                    "estimated")
-    p.add_argument("--atol-tip", type=float, dest="atol_tip", metavar="M",
+    p.add_argument("--atol-tip", type=real, dest="atol_tip", metavar="M",
                    help="maneuver cases: tip-deflection tolerance in metres the chosen modes "
                    "must meet (default 1e-6); a swept or given modes wins and is still "
                    "estimated")
-    p.add_argument("--count", type=int, default=5, metavar="K",
+    p.add_argument("--count", type=integer, default=5, metavar="K",
                    help="frequencies per case (frequency sweeps)")
-    p.add_argument("--workers", type=int, metavar="N",
+    p.add_argument("--workers", type=integer, metavar="N",
                    help="worker processes (default: all processors; 1 = this process)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask cluster at this scheduler address (flexsat[dask])")
