@@ -491,3 +491,30 @@ def test_a_parent_that_is_a_file_is_called_so(capsys, tmp_path, monkeypatch, arg
 def test_digit_grouping_is_not_an_integer(capsys, argv):
     code = main(argv)
     assert code == 2 and "must be an integer, got '1_0'" in capsys.readouterr().err
+
+
+def test_an_interrupted_run_leaves_the_previous_runs_files_as_they_were(tmp_path, capsys,
+                                                                        monkeypatch):
+    # flexsat run wrote its JSON files one by one: Ctrl-C after the first left this run's
+    # f.json beside the previous run's c.json and summary.json
+    from tests.test_selection import SMALL
+
+    scene = tmp_path / "small.toml"
+    scene.write_text(SMALL.format(rtol=1e-3))
+    out = tmp_path / "out"
+    assert main(["run", str(scene), "--out", str(out)]) == 0
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    scene.write_text(SMALL.format(rtol=1e-6))  # another answer in every file
+    written = []
+    original = Path.write_text
+
+    def interrupted(self, text, *args, **kwargs):
+        if written:
+            raise KeyboardInterrupt
+        written.append(self)
+        return original(self, text, *args, **kwargs)
+
+    monkeypatch.setattr(Path, "write_text", interrupted)
+    assert main(["run", str(scene), "--out", str(out)]) == 130
+    monkeypatch.undo()
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before

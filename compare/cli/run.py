@@ -73,7 +73,7 @@ def _check_out(directory: Path, names: list[str], default: bool) -> None:
 
 
 def _run(args: argparse.Namespace) -> Outcome:
-    from compare.output.files import atomic_path, to_json
+    from compare.output.files import atomic_paths, to_json
     from compare.scenes.beam_scene import SceneError
     from compare.scenes.parse import load_case
     from compare.selection.case_runner import run_case
@@ -93,17 +93,17 @@ def _run(args: argparse.Namespace) -> Outcome:
     results = run_case(case)
     title = f"{stem}: {len(results)} analyses"
     out.mkdir(parents=args.out is None, exist_ok=True)
-    files = {}
-    for result, name in zip(results, names, strict=True):
-        payload = {"scene": case.source, **result.to_dict()}
-        text = to_json(payload)
-        with atomic_path(out / name) as tmp:
-            tmp.write_text(text)
-        files[result.name] = name
+    texts = {name: to_json({"scene": case.source, **result.to_dict()})
+             for result, name in zip(results, names, strict=True)}
+    files = {result.name: name for result, name in zip(results, names, strict=True)}
     summary = summary_payload(case.source, title, results, files)
     summary_json = to_json(summary)
-    with atomic_path(out / SUMMARY) as tmp:
-        tmp.write_text(summary_json)
+    texts[SUMMARY] = summary_json
+    # every file of the run appears, or none: an interruption midway left a mix of this
+    # run's files and the previous run's
+    with atomic_paths([out / name for name in texts]) as staged:
+        for tmp, text in zip(staged, texts.values(), strict=True):
+            tmp.write_text(text)
     code = 0 if summary["met"] else EXIT_NOT_MET
     if args.json:
         return Outcome(summary_json, code)
