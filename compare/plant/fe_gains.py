@@ -24,8 +24,8 @@ from compare.selection.richardson import coarse_then_fine
 __all__ = ["fe_gain_errors"]
 
 
-def fe_gain_errors(systems: list[SecondOrderSystem], modes: int, elements: int,
-                   meshes: tuple[int, int], names: tuple[str, ...]
+def fe_gain_errors(systems: list[SecondOrderSystem], elastic: list, modes: int,
+                   elements: int, meshes: tuple[int, int], names: tuple[str, ...]
                    ) -> tuple[dict[str, float | None], float | None]:
     """Each output's estimated relative DC-gain error, and the worst dropped-mode share.
 
@@ -33,6 +33,9 @@ def fe_gain_errors(systems: list[SecondOrderSystem], modes: int, elements: int,
     ----------
     systems : list of SecondOrderSystem
         The plant's system on ``elements`` elements, then on the two check meshes.
+    elastic : list
+        :func:`compare.plant.second_order.elastic_modes` of each system (solved once by the
+        caller, which needs them for the poles too).
     modes : int
         Elastic modes the plant keeps.
     elements : int
@@ -56,8 +59,8 @@ def fe_gain_errors(systems: list[SecondOrderSystem], modes: int, elements: int,
         relative_gain_errors,
     )
 
-    kept = modal_sum_gain(systems[0], modes)
-    unreduced = [modal_sum_gain(s) for s in systems]
+    kept = modal_sum_gain(systems[0], modes, elastic=elastic[0])
+    unreduced = [modal_sum_gain(s, elastic=e) for s, e in zip(systems, elastic, strict=True)]
     truncation = relative_gain_errors(kept, unreduced[0])
     gap = relative_gain_errors(*coarse_then_fine(unreduced[0], unreduced[1], elements,
                                                  meshes[0]))

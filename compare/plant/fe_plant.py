@@ -62,7 +62,7 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
     """
     import fem_beam
     from compare.plant.fe_route import fe_system
-    from compare.plant.second_order import modal_state_space
+    from compare.plant.second_order import elastic_modes, modal_state_space
 
     omega = _check_common(omega_rad_s, model)
     if not isinstance(full, bool):
@@ -97,7 +97,9 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                                  damping=damping, names=names)
     ops = fem_beam.assemble(beam, elements)
     system = fe_system(ops, float(hub_inertia_kg_m2), omega, model, names)
-    space = modal_state_space(system, int(modes), check_damping(damping, int(modes)))
+    elastic = elastic_modes(system)  # once: the plant, its poles' check and its gains' check
+    space = modal_state_space(system, int(modes), check_damping(damping, int(modes)),
+                              elastic=elastic)
     # Richardson (eigenvalues ~h^p, p observed in [2, 4]) against ⌊NE/2⌋ and ⌊NE/4⌋ elements,
     # or 2 NE and 4 NE for a mesh whose quarter cannot hold the kept modes
     # (docs/guide/accuracy.md)
@@ -105,8 +107,11 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
 
     check_systems = [fe_system(fem_beam.assemble(beam, m), float(hub_inertia_kg_m2), omega,
                                model, names) for m in meshes]
-    check, further = (modal_state_space(s, int(modes), np.zeros(int(modes))).eigenvalues_rad2_s2
-                      for s in check_systems)
+    check_elastic = [elastic_modes(s) for s in check_systems]
+    if any(e[0].size < int(modes) for e in check_elastic):
+        # what modal_state_space says when a check mesh holds fewer modes than kept
+        modal_state_space(check_systems[0], int(modes), np.zeros(int(modes)))
+    check, further = (e[0][:int(modes)] for e in check_elastic)
     gap = np.array(relative_errors(*coarse_then_fine(space.eigenvalues_rad2_s2, check,
                                                      ops.elements, meshes[0])))
     gap_next = np.array(relative_errors(*coarse_then_fine(check, further, *meshes)))
@@ -120,8 +125,8 @@ def linearize_fe(beam, hub_inertia_kg_m2: float, omega_rad_s: float, model: str 
                    for e, g in zip(extrapolated, gap, strict=True))
     from compare.plant.fe_gains import fe_gain_errors
 
-    gain_errors, share = fe_gain_errors([system, *check_systems], int(modes), ops.elements,
-                                        meshes, names)
+    gain_errors, share = fe_gain_errors([system, *check_systems], [elastic, *check_elastic],
+                                        int(modes), ops.elements, meshes, names)
     dropped = ("" if share is None else f", and {share:.1e} of the DC gain (measured "
                "against every mode of this mesh)")
     plant = _plant(space, outputs=names, omega0=omega, route="fe", model=model,

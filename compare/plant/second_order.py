@@ -28,7 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as la
 
-__all__ = ["SecondOrderSystem", "ModalStateSpace", "modal_state_space", "modal_sum_gain"]
+__all__ = ["SecondOrderSystem", "ModalStateSpace", "modal_state_space", "modal_sum_gain",
+           "elastic_modes"]
 
 
 @dataclass(frozen=True, eq=False)
@@ -99,8 +100,16 @@ def _elastic_modes(system: SecondOrderSystem) -> tuple[np.ndarray, np.ndarray]:
     return quotients, np.vstack([hub[None, :], vectors])
 
 
+def elastic_modes(system: SecondOrderSystem) -> tuple[np.ndarray, np.ndarray]:
+    """Every elastic mode of ``system``: ω² (rad²/s², ascending Rayleigh quotients) and the
+    mass-normalised shapes in full coordinates (hub row first), as :func:`modal_state_space`
+    and :func:`modal_sum_gain` use them: solved once, passed to both (``elastic=``)."""
+    return _elastic_modes(system)
+
+
 def modal_state_space(system: SecondOrderSystem, keep: int | None,
-                      damping: np.ndarray) -> ModalStateSpace:
+                      damping: np.ndarray,
+                      elastic: tuple[np.ndarray, np.ndarray] | None = None) -> ModalStateSpace:
     """The modal state-space form with the rigid-body mode and the ``keep`` lowest elastic ones.
 
     Parameters
@@ -111,12 +120,14 @@ def modal_state_space(system: SecondOrderSystem, keep: int | None,
         Number of elastic modes kept (None: all, no truncation).
     damping : ndarray
         Modal damping ratio ζ of each kept elastic mode, shape (keep,), each in [0, 1).
+    elastic : (ndarray, ndarray), optional
+        :func:`elastic_modes` of ``system``, when the caller has them already.
 
     Returns
     -------
     ModalStateSpace
     """
-    values, shapes = _elastic_modes(system)
+    values, shapes = _elastic_modes(system) if elastic is None else elastic
     size = len(values)
     keep = size if keep is None else keep
     if not 1 <= keep <= size:
@@ -139,7 +150,8 @@ def modal_state_space(system: SecondOrderSystem, keep: int | None,
                            damping=np.asarray(damping, float), modal_gyroscopic=gyroscopic)
 
 
-def modal_sum_gain(system: SecondOrderSystem, keep: int | None = None) -> np.ndarray:
+def modal_sum_gain(system: SecondOrderSystem, keep: int | None = None,
+                   elastic: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """The elastic DC gain of a system without gyroscopic terms (the simplified model),
     torque → each output, as the sum over its lowest ``keep`` elastic modes (None: all)
     of ``(output · φ_k)(φ_kᵀ b) / ω_k²`` (output unit per N·m).
@@ -148,9 +160,10 @@ def modal_sum_gain(system: SecondOrderSystem, keep: int | None = None) -> np.nda
     at s = 0 (:mod:`compare.plant.static_gain`); with every mode it is the unreduced
     system's, which a truncated plant's gain is measured against. The ω_k² are the Rayleigh
     quotients of :func:`modal_state_space` (factored energies): a sum of modal terms, not a
-    solve with the assembled stiffness, whose condition grows like NE⁴.
+    solve with the assembled stiffness, whose condition grows like NE⁴. ``elastic``:
+    :func:`elastic_modes` of ``system`` when the caller has them already.
     """
-    values, shapes = _elastic_modes(system)
+    values, shapes = _elastic_modes(system) if elastic is None else elastic
     keep = values.size if keep is None else keep
     values, shapes = values[:keep], shapes[:, :keep]
     return system.output_displacement @ (shapes @ ((shapes.T @ system.torque_vector) / values))
