@@ -38,7 +38,7 @@ import numpy as np
 import scipy.sparse as sp
 
 import fem_beam
-from compare.plant.fe_route import beam_inertia, hub_coupling
+from compare.plant.fe_route import beam_inertia, check_plant_beam, hub_coupling
 from fem_beam.full_forms import FullForms
 
 __all__ = ["FullSystem", "fe_full_system"]
@@ -114,10 +114,7 @@ def fe_full_system(ops: fem_beam.FullOperators, hub_inertia_kg_m2: float, omega_
     FullSystem
     """
     beam = ops.beam
-    if not beam.is_uniform or beam.has_tip_body:
-        # hub_coupling and beam_inertia integrate a uniform ρA and a point tip mass
-        raise ValueError("the FE linear plant takes uniform beams with a point tip mass only; "
-                         "use the amm route for tabulated sections or tip bodies")
+    check_plant_beam(beam)
     spin = 0.0 if model == "natural" else float(omega_rad_s)
     forms = FullForms(ops, spin, model)
     mass_b, gyro_b, stiffness_b = forms.assembled()

@@ -28,7 +28,7 @@ from compare.plant.second_order import SecondOrderSystem
 from fem_beam.models import spin_terms
 from fem_beam.operators import QUADRATURE_ORDER
 
-__all__ = ["fe_system", "hub_coupling", "beam_inertia"]
+__all__ = ["fe_system", "hub_coupling", "beam_inertia", "check_plant_beam"]
 
 
 def hub_coupling(ops: fem_beam.BeamOperators) -> np.ndarray:
@@ -53,6 +53,14 @@ def beam_inertia(beam: fem_beam.Beam) -> float:
     return 2.0 * (distributed + beam.tip_mass * (r0 + length) ** 2)
 
 
+def check_plant_beam(beam: fem_beam.Beam) -> None:
+    """Refuse a beam the FE plants cannot model: :func:`hub_coupling` and :func:`beam_inertia`
+    integrate a uniform ρA and a point tip mass (ValueError naming the other route)."""
+    if not beam.is_uniform or beam.has_tip_body:
+        raise ValueError("the FE linear plant takes uniform beams with a point tip mass only; "
+                         "use the amm route for tabulated sections or tip bodies")
+
+
 def fe_system(ops: fem_beam.BeamOperators, hub_inertia_kg_m2: float, omega_rad_s: float,
               model: str, outputs: tuple[str, ...]) -> SecondOrderSystem:
     """The linearized free-hub FE system (module docstring) in ``z = (θ, v_free)``.
@@ -75,10 +83,7 @@ def fe_system(ops: fem_beam.BeamOperators, hub_inertia_kg_m2: float, omega_rad_s
     SecondOrderSystem
     """
     beam = ops.beam
-    if not beam.is_uniform or beam.has_tip_body:
-        # hub_coupling and beam_inertia below integrate a uniform ρA and a point tip mass
-        raise ValueError("the FE linear plant takes uniform beams with a point tip mass only; "
-                         "use the amm route for tabulated sections or tip bodies")
+    check_plant_beam(beam)
     geometric, softening = spin_terms(model, beam.plane, omega_rad_s)
     stiffness_b = ops.stiffness(geometric, softening).toarray()
     mass_b = ops.mass.toarray()

@@ -10,6 +10,7 @@ assumed modes, simplified or full; FE reduced to its lowest free-hub modes), alw
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -161,22 +162,26 @@ class Plant:
             Output name → gain (output unit per N·m); None for every output when an elastic
             ω² is exactly zero (at a critical speed the static gain is unbounded).
         """
-        from compare.plant.static_gain import elastic_dc_gain
-
-        found = elastic_dc_gain(self.A, self.B, self.C)
+        found = self._static
         if found is None:
             return dict.fromkeys(self.output_names)
         return {name: float(g) for name, g in zip(self.output_names, found[0], strict=True)}
+
+    @functools.cached_property
+    def _static(self) -> tuple[np.ndarray, float] | None:
+        """:func:`compare.plant.static_gain.elastic_dc_gain` of this plant, solved once for
+        :meth:`dc_gain` and :attr:`rigid_inertia_kg_m2` (the matrices are read-only)."""
+        from compare.plant.static_gain import elastic_dc_gain
+
+        return elastic_dc_gain(self.A, self.B, self.C)
 
     @property
     def rigid_inertia_kg_m2(self) -> float:
         """``J`` of the rigid-body mode: ``θ → 1/(J s²)`` at low frequency (kg·m²); spinning,
         the full model's ``J* + gᵀK⁻¹g`` (the stretch a spin-up adds,
         :mod:`compare.plant.static_gain`)."""
-        from compare.plant.static_gain import elastic_dc_gain
-
         order = self.A.shape[0] // 2
-        found = elastic_dc_gain(self.A, self.B, self.C)
+        found = self._static
         weight = self.B[order, 0] if found is None else found[1]
         return float(1.0 / (self.B[order, 0] * weight))
 
