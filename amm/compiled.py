@@ -32,7 +32,7 @@ import scipy
 from ._codes import I_BASIS, I_N, I_VARIANT, I_WIDTH, PROFILE_SPIN_UP, PROFILE_TORQUE, WORK_ROWS
 from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, rhs, variant_entry
 
-__all__ = ["integrate", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
+__all__ = ["integrate", "workspace", "initial_step", "hub_motion", "STATUS_OK", "STATUS_BOUND",
            "STATUS_NONFINITE", "STATUS_STEP", "STATUS_CHUNK", "PROFILE_SPIN_UP", "PROFILE_TORQUE"]
 
 def _dop853_tableau():
@@ -71,9 +71,10 @@ STATUS_CHUNK = 4       # this call's step allowance is used up: resume from (t, 
 # from numba's cache when this module is imported.
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _SYS = SYSTEM_TYPES
-_INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
+WORKSPACE_TYPES = (_MAT,) * 6
+_INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(_SYS), _F, _F, _F,
-    nb.boolean, _I)
+    nb.boolean, _I, _MAT, _VEC, nb.types.Tuple(WORKSPACE_TYPES))
 
 
 _Y, _STAGE, _NEW = 0, 1, 2   # rows of the state buffer: accepted state, stage, step result
@@ -105,9 +106,21 @@ def _to_assumed(src, row, dst, drow, phi, off, nb_):
 _call_to_assumed = by_symbol(_to_assumed, "amm.compiled._to_assumed")
 
 
-@jit(_INTEGRATE_SIG)
+def workspace(n_state: int, system: tuple) -> tuple:
+    """The work arrays of :func:`integrate` for a state of ``n_state`` entries: allocated
+    here, once per run, so the compiled loop allocates nothing: it is compiled without
+    reference counting, and neither integrator compiles numba's allocation code (with the
+    exponential integrator's workspace, 0.6 s less cold compile for all paths,
+    docs/guide/performance.md). Every entry is written before it is read in each call, so
+    one workspace serves all the chunks of a run."""
+    n = n_state
+    return (np.zeros((_EXTENDED, n)), np.zeros((WORK_ROWS, int(system[0][I_WIDTH]))),
+            np.zeros((3, n)), np.zeros((4, n)), np.zeros((2, n)), np.zeros((7, n)))
+
+
+@jit(_INTEGRATE_SIG, refcounts=False)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system,
-              fixed_step, max_step, h_start, rejected_before, kernel):
+              fixed_step, max_step, h_start, rejected_before, kernel, y_out, y_stop, arrays):
     """Integrate from ``t0`` towards ``t_end``; return samples at ``t_out`` (sorted, > t0
     except on a first call).
 
@@ -120,23 +133,22 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     integrator calls the variant's compiled entry (:func:`amm.kernels.variant_entry`), which
     is what :func:`amm.kernels.rhs` dispatches to.
 
-    Returns ``(y_out, filled, status, t_stop, steps, rejected, evaluations, y_stop, h_next,
-    rejected_last)``: rows of ``y_out`` past ``filled`` are unset because the call stopped at
-    ``t_stop`` with ``status`` (``STATUS_CHUNK`` when the step allowance ran out); ``y_stop``
-    is the last accepted state. Divergence is checked after every accepted step:
-    |tip| > bound, or a non-finite state. ``fixed_step > 0`` switches the error control off
-    and takes steps of that size (the last one shortened to land on ``t_end``): used to
-    measure the order of the method.
+    The samples are written to the rows of ``y_out`` (at least ``t_out.size`` rows), the last
+    accepted state to ``y_stop``; ``arrays`` is :func:`workspace`. Returns ``(filled, status,
+    t_stop, steps, rejected, evaluations, h_next, rejected_last)``: rows of ``y_out`` past
+    ``filled`` are unset because the call stopped at ``t_stop`` with ``status``
+    (``STATUS_CHUNK`` when the step allowance ran out). Divergence is checked after every
+    accepted step: |tip| > bound, or a non-finite state. ``fixed_step > 0`` switches the
+    error control off and takes steps of that size (the last one shortened to land on
+    ``t_end``): used to measure the order of the method.
 
     The stage sums, the error norm and the dense output are written out here rather than in
     inlined helpers: numba's inliner runs its front end over a helper again at every call
     site, ~0.2 s of this function's cold compile for the same code (docs/guide/performance.md).
     """
     ints, reals, ops, vecs = system
+    k, rhs_work, ys, phys, err, coeffs = arrays
     n = y0.size
-    k = np.zeros((_EXTENDED, n))
-    work = np.zeros((WORK_ROWS, ints[I_WIDTH]))
-    ys = np.zeros((3, n))
     # element-wise copies: a whole-row assignment would compile numba's broadcasting
     # machinery (~1 s of cold compile time)
     for i in range(n):
@@ -147,13 +159,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     nb_ = ints[I_N] if basis >= 0 else 0
     phi = ops[basis if basis >= 0 else 0]  # (an int max() compiles an overload of its own)
     off = n - 2 * nb_
-    phys = np.zeros((4, n))
-    err = np.zeros((2, n))
     _call_to_assumed(ys, _Y, phys, _PY, phi, off, nb_)
-    coeffs = np.zeros((7, n))
-    y_out = np.zeros((t_out.size, n))
     entry = variant_entry(ints[I_VARIANT])
-    call_rhs(entry, t0, ys, _Y, k, 0, ints, reals, ops, vecs, work)
+    call_rhs(entry, t0, ys, _Y, k, 0, ints, reals, ops, vecs, rhs_work)
     evaluations = 1
     h = h_start
 
@@ -197,7 +205,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                         ys[target, i] += a * k[j, i]
             for i in range(n):
                 ys[target, i] = ys[_Y, i] + h * ys[target, i]
-            call_rhs(entry, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, work)
+            call_rhs(entry, t + _C[s] * h, ys, target, k, s, ints, reals, ops, vecs, rhs_work)
             if s == _STAGES:
                 evaluations += _STAGES
                 # the combined 5th/3rd-order error estimate in the tolerance norm, with the
@@ -294,9 +302,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
         if abs(tip) > bound:
             status = STATUS_BOUND
             break
-    # the accepted state's row itself, not a copy: the buffer is this call's own
-    return (y_out, out_i, status, t, steps, rejected, evaluations, ys[_Y], h,
-            previous_rejected)
+    for i in range(n):
+        y_stop[i] = ys[_Y, i]
+    return out_i, status, t, steps, rejected, evaluations, h, previous_rejected
 
 
 def initial_step(y0: np.ndarray, t0: float, t_end: float, rtol: float, atol: float,

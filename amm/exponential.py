@@ -41,16 +41,22 @@ import scipy.linalg
 from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
 from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
 
-__all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
+__all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "workspace",
+           "oscillator_coefficients"]
 
 STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 3, 4
 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, _IVEC, _VEC)
-_INTEGRATE_SIG = nb.types.Tuple((_MAT, _I, _I, _F, _I, _I, _I, _VEC, _F, nb.boolean))(
+_ARR3, _ARR4 = nb.float64[:, :, ::1], nb.float64[:, :, :, ::1]
+WORKSPACE_TYPES = (_VEC, _MAT, _MAT, _MAT, _VEC, _MAT, _MAT, _MAT, _MAT, _MAT, _ARR4, _ARR3,
+                   _MAT, _MAT, _MAT, _MAT, _VEC, _VEC, _MAT, _ARR3, _MAT, _MAT, _MAT, _MAT,
+                   _MAT, _VEC)
+_INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
-    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean, _I)
+    nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean, _I, _MAT, _VEC,
+    nb.types.Tuple(WORKSPACE_TYPES))
 _SERIES_BELOW = 0.5
 
 
@@ -490,19 +496,36 @@ def _tableau(h, omega, half, full, check, table, prop, defect, scratch, damping,
 _call_tableau = by_symbol(_tableau, "amm.exponential._tableau")
 
 
-@jit(_INTEGRATE_SIG)
-def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
-              fixed_step, max_step, h_start, rejected_before, kernel):
-    """Integrate from ``t0`` towards ``t_end``; the same contract as
-    :func:`amm.compiled.integrate` (states in the physical layout, samples at ``t_out``,
-    chunked with ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
+def workspace(n_state: int, split: tuple, system: tuple) -> tuple:
+    """The work arrays of :func:`integrate` for a state of ``n_state`` entries and the modes
+    of ``split`` (:meth:`ModalSplit.as_tuple`): allocated here, once per run, so the compiled
+    loop allocates nothing (it is compiled without reference counting and numba's allocation
+    code; docs/guide/performance.md). What :func:`integrate` reads it writes first in each
+    call, except the entries of ``table`` that stay zero, so one workspace serves all the
+    chunks of a run."""
+    n, m, z = n_state, split[0].size, np.zeros
+    # omega, work, physical, derivative, accel, modal, loads, half, full, check, table, prop,
+    # defect, dense_phi, error_time, dense_prop, scratch, undamped, quarter, trig,
+    # dense_trig, y_new, y_old, error_modal, error_physical, error_time_physical
+    return (z(m), z((WORK_ROWS, int(system[0][5]))), z((1, n)), z((1, n)), z(m),
+            z((3, 2 * m)), z((7, m)), z((8, m)), z((8, m)), z((8, m)), z((6, 5, 2, m)),
+            z((3, 3, m)), z((2, m)), z((6, m)), z((1, 2 * m)), z((3, m)), z(6), z(m),
+            z((3, m)), z((3, 3, m)), z((3, m)), z((1, n)), z((1, n)), z((1, 2 * m)),
+            z((1, n)), z(n))
 
-    ``split`` is :meth:`ModalSplit.as_tuple`; ``tip2``/``i2`` are unused (the tip is
-    ``split.tip · ξ``) but kept so the chunk driver calls both integrators alike, and so is
-    ``kernel`` (:func:`amm.kernels.rhs_address`): the full model's load calls the variant's
-    compiled entry (:func:`amm.kernels.variant_entry`). Every work array is a 2-D
-    ``np.zeros`` or a row or reshape of one, so numba compiles one allocation for both
-    integrators (docs/guide/performance.md).
+
+@jit(_INTEGRATE_SIG, refcounts=False)
+def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
+              fixed_step, max_step, h_start, rejected_before, kernel, y_out, y_stop, arrays):
+    """Integrate from ``t0`` towards ``t_end``; the same contract as
+    :func:`amm.compiled.integrate` (states in the physical layout, samples written to
+    ``y_out`` at ``t_out``, the last accepted state to ``y_stop``, chunked with
+    ``max_steps``, resumed with ``h_start`` and ``rejected_before``).
+
+    ``split`` is :meth:`ModalSplit.as_tuple`, ``arrays`` :func:`workspace`; ``tip2``/``i2``
+    are unused (the tip is ``split.tip · ξ``) but kept so the chunk driver calls both
+    integrators alike, and so is ``kernel`` (:func:`amm.kernels.rhs_address`): the full
+    model's load calls the variant's compiled entry (:func:`amm.kernels.variant_entry`).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
      lean_flag, memory) = split
@@ -510,9 +533,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     lean = lean_flag[0] != 0
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
     per_step = lean_flag.size > 1 and lean_flag[1] != 0
+    (omega, work, physical, derivative, accel, modal, loads, half, full, check, table, prop,
+     defect, dense_phi, error_time, dense_prop, scratch, undamped, quarter, trig, dense_trig,
+     y_new, y_old, error_modal, error_physical, error_time_physical) = arrays
     m = mu.size
     n = y0.size
-    omega = np.zeros((1, m))[0]
     lowest_damped = math.inf
     for k in range(m):
         omega[k] = math.sqrt(mu[k])
@@ -521,12 +546,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     per_step = per_step and lowest_damped < math.inf
     reference_step = PER_STEP_REFERENCE / lowest_damped if per_step else 1.0
     order = 5.0 if per_step else 4.0
-    work = np.zeros((WORK_ROWS, ints[5]))
-    physical = np.zeros((1, n))
-    derivative = np.zeros((1, n))
-    accel = np.zeros((1, m))[0]
-    # rows: 0 accepted state, 1 stage, 2 new state
-    modal = np.zeros((3, 2 * m))
+    # rows of modal: 0 accepted state, 1 stage, 2 new state
     for i in range(m):
         a = 0.0
         b = 0.0
@@ -535,28 +555,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             b += to_modal[i, j] * y0[velocities[j]]
         modal[0, i] = a
         modal[0, m + i] = b
-    loads = np.zeros((7, m))   # N1 … N5, N(new), N at ¾ of the step
-    half = np.zeros((8, m))
-    full = np.zeros((8, m))
-    check = np.zeros((8, m))
-    table = np.zeros((60, m)).reshape((6, 5, 2, m))
-    prop = np.zeros((9, m)).reshape((3, 3, m))
-    defect = np.zeros((2, m))
-    dense_phi = np.zeros((6, m))
-    error_time = np.zeros((1, 2 * m))
-    dense_prop = np.zeros((3, m))
-    scratch = np.zeros((1, 6))[0]
-    undamped = np.zeros((1, m))[0]
-    quarter = np.zeros((3, m))
-    trig = np.zeros((9, m)).reshape((3, 3, m))
-    dense_trig = np.zeros((3, m))
+    # loads: N1 … N5, N(new), N at ¾ of the step
     h_coefficients = -1.0
-    y_out = np.zeros((t_out.size, n))
-    y_new = np.zeros((1, n))
-    y_old = np.zeros((1, n))
-    error_modal = np.zeros((1, 2 * m))
-    error_physical = np.zeros((1, n))
-    error_time_physical = np.zeros((1, n))[0]
     for i in range(n):
         y_old[0, i] = y0[i]
     h = h_start
@@ -746,8 +746,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             status = STATUS_BOUND
             break
     memory[0] = previous_error
-    return (y_out, out_i, status, t, steps, rejected, evaluations, y_old[0].copy(), h,
-            previous_rejected)
+    for i in range(n):
+        y_stop[i] = y_old[0, i]
+    return out_i, status, t, steps, rejected, evaluations, h, previous_rejected
 
 
 def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,

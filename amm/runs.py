@@ -122,23 +122,29 @@ def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mo
                   max_steps, progress=None):
     """DOP853 (:mod:`amm.compiled`), or the exponential integrator when the prepared run
     carries a modal split (:mod:`amm.exponential`)."""
-    integrator = compiled.integrate
     if prepared.split is not None:
         from . import exponential
 
         split = prepared.split
+        arrays = exponential.workspace(prepared.n_state, split, system)
 
         def integrator(y, t, b, samples, rtol, atol, allowance, tip, i2, bound, system, *rest):
             return exponential.integrate(y, t, b, samples, rtol, atol, allowance, tip, i2,
-                                         bound, system, split, *rest)
+                                         bound, system, split, *rest, arrays)
+    else:
+        arrays = compiled.workspace(prepared.n_state, system)
+
+        def integrator(*args):
+            return compiled.integrate(*args, arrays)
     with _interrupts_between_chunks() as deliver_signals:
         return _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed,
                        max_steps, deliver_signals, progress, integrator)
 
 
 def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, max_steps,
-            deliver_signals, progress=None, integrator=compiled.integrate):
+            deliver_signals, progress, integrator):
     y = np.zeros(prepared.n_state)
+    y_stop = np.zeros(prepared.n_state)
     rows = []
     stop_time = None
     steps = rejected = evaluations = 0
@@ -163,10 +169,10 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
             evaluations += 2
         while True:
             allowance = min(chunk, max_steps - steps)
-            (y_seg, filled, status, t_stop, s, r, e, y_stop, h,
-             rejected_last) = integrator(
+            y_seg = np.zeros((samples.size, prepared.n_state))
+            filled, status, t_stop, s, r, e, h, rejected_last = integrator(
                 y, t, b, samples, rtol, atol, allowance, prepared.tip_check, prepared.i2, bound,
-                system, fixed, prepared.max_step_s, h, rejected_last, kernel)
+                system, fixed, prepared.max_step_s, h, rejected_last, kernel, y_seg, y_stop)
             deliver_signals()
             if progress is not None:
                 progress(float(t_stop))

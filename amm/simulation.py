@@ -361,15 +361,19 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         from . import exponential
 
         # (with its own controller memory: the run's starts fresh)
+        split = prepared.split[:-1] + (np.ones(1),)
         exponential.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                               float(atol), 1, prepared.tip_check, prepared.i2, bound, system,
-                              prepared.split[:-1] + (np.ones(1),), 0.0, 1.0, 0.0, False,
-                              kernels.rhs_address())
+                              split, 0.0, 1.0, 0.0, False, kernels.rhs_address(),
+                              np.zeros((1, prepared.n_state)), np.zeros(prepared.n_state),
+                              exponential.workspace(prepared.n_state, split, system))
     elif method != "scipy":
         # load (or compile) the kernel outside the timed part: wall_s is the integration only
         compiled.integrate(np.zeros(prepared.n_state), 0.0, 1e-9, t_out[:1], float(rtol),
                            float(atol), 1, prepared.tip_check, prepared.i2, bound, system, 0.0,
-                           prepared.max_step_s, 1e-9, False, kernels.rhs_address())
+                           prepared.max_step_s, 1e-9, False, kernels.rhs_address(),
+                           np.zeros((1, prepared.n_state)), np.zeros(prepared.n_state),
+                           compiled.workspace(prepared.n_state, system))
     start = time.perf_counter()
     y_out, filled, status, t_stop, counts, reason, stop_time = runner(
         prepared, system, maneuver, t_end, t_out, rtol, atol, bound, model,

@@ -69,12 +69,14 @@ def test_lean_load_equals_the_kernel_path(maneuver):
     t_out = np.linspace(0.0, 12.0, 25)
     results = []
     for split in (lean[:-1] + (np.ones(1),), general):
+        y_out = np.zeros((t_out.size, prepared.n_state))
         out = exponential.integrate(np.zeros(prepared.n_state), 0.0, 12.0, t_out, 1e-9, 1e-11,
                                     100000, prepared.tip_check, prepared.i2, 1e3, system,
                                     split, 0.0, prepared.max_step_s, 0.0, False,
-                                    kernels.rhs_address())
-        results.append(out)
-    assert results[0][4] == results[1][4]  # same steps
+                                    kernels.rhs_address(), y_out, np.zeros(prepared.n_state),
+                                    exponential.workspace(prepared.n_state, split, system))
+        results.append((y_out, out[3]))
+    assert results[0][1] == results[1][1]  # same steps
     scale = np.max(np.abs(results[1][0]))
     assert np.max(np.abs(results[0][0] - results[1][0])) <= 1e-10 * scale
 
