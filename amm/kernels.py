@@ -38,6 +38,8 @@ from numba.core import cgutils, types
 from numba.core import cpu as _cpu
 from numba.extending import intrinsic
 
+from ._elements import lean_elements
+
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
            "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address", "by_symbol",
@@ -83,7 +85,10 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
                    no_cfunc_wrapper=True)
     if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
         options["_nrt"] = False
-    return nb.njit(signature, **options)
+    compile_ = nb.njit(signature, **options)
+    if nb.config.DISABLE_JIT:
+        return compile_
+    return lambda function: compile_(lean_elements(function))
 
 
 inline = nb.njit(inline="always", error_model="numpy")

@@ -1,0 +1,232 @@
+"""Array element access for the compiled kernels, cheaper for numba to compile.
+
+numba types ``a[i, j]`` by trying every ``getitem`` implementation it knows (strings, typed
+lists and dicts, literal lists, …, then arrays) and lowers it to ~55 LLVM instructions (a copy
+of the whole array structure, the negative-index wraparound of each index, the strides), which
+LLVM then has to clean up again. The kernels index C-contiguous arrays with non-negative
+integers only, so :func:`lean_elements` rewrites, before numba sees it, every subscript of a
+compiled function into an intrinsic that does just that: one typing template and a
+multiply-add per index (measured on ``amm.kernels._full``: 0.53 → 0.40 s of compile, the
+same machine code after optimization; docs/guide/performance.md).
+
+What changes against numpy indexing, on purpose: no wraparound (``a[-1]`` would read before
+the array: the rewrite refuses a negative literal) and no bounds check even under
+``NUMBA_BOUNDSCHECK=1``. A subscript with fewer indices than the array has dimensions is a
+view, as in numpy (``prop[0]`` of a 3-D array is its first 2-D block); slices are left to
+numba, and so are the subscripts of attributes (``a.shape[1]``, a tuple).
+"""
+
+from __future__ import annotations
+
+import ast
+import inspect
+import textwrap
+
+from numba.core import cgutils, types
+from numba.extending import intrinsic
+from numba.np.arrayobj import make_array, populate_array
+
+__all__ = ["lean_elements"]
+
+
+def _accepts(array, indices) -> bool:
+    return (isinstance(array, types.Array) and array.layout == "C"
+            and 0 < len(indices) <= array.ndim
+            and all(isinstance(i, types.Integer) for i in indices))
+
+
+def _pointer(context, builder, arraytype, array, indextypes, indices):
+    """Address of a[indices] (a C-contiguous, every index in range) and the array proxy."""
+    ary = make_array(arraytype)(context, builder, array)
+    shape = cgutils.unpack_tuple(builder, ary.shape, arraytype.ndim)
+    flat = None
+    for axis, (value, kind) in enumerate(zip(indices, indextypes, strict=True)):
+        value = context.cast(builder, value, kind, types.intp)
+        flat = value if flat is None else builder.add(builder.mul(flat, shape[axis]), value)
+    count = len(indices)
+    for axis in range(count, arraytype.ndim):
+        flat = builder.mul(flat, shape[axis])  # a view: the block's first element
+    return builder.gep(ary.data, [flat]), ary, shape
+
+
+def _view(context, builder, signature, ary, shape, pointer):
+    viewtype = signature.return_type
+    view = make_array(viewtype)(context, builder)
+    count = signature.args[0].ndim - viewtype.ndim
+    itemsize = context.get_constant(types.intp, context.get_abi_sizeof(
+        context.get_data_type(viewtype.dtype)))
+    strides = []
+    stride = itemsize
+    for extent in reversed(shape[count:]):
+        strides.insert(0, stride)
+        stride = builder.mul(stride, extent)
+    populate_array(view, data=pointer, shape=shape[count:], strides=strides,
+                   itemsize=itemsize, meminfo=ary.meminfo, parent=ary.parent)
+    return view._getvalue()
+
+
+def _getter(count: int):
+    def typer(typingctx, array, *indices):
+        if len(indices) != count or not _accepts(array, indices):
+            return None
+        if count == array.ndim:
+            result = array.dtype
+        else:
+            result = array.copy(ndim=array.ndim - count, layout="C")
+
+        def codegen(context, builder, signature, args):
+            pointer, ary, shape = _pointer(context, builder, signature.args[0], args[0],
+                                           signature.args[1:], args[1:])
+            if count == signature.args[0].ndim:
+                return builder.load(pointer)
+            return _view(context, builder, signature, ary, shape, pointer)
+
+        return result(array, *indices), codegen
+
+    return _intrinsic(typer, ["array"] + [f"i{k}" for k in range(count)], f"get{count}")
+
+
+def _setter(count: int):
+    def typer(typingctx, array, *rest):
+        indices, value = rest[:-1], rest[-1]
+        if (len(indices) != count or not _accepts(array, indices) or count != array.ndim
+                or not array.mutable or typingctx.can_convert(value, array.dtype) is None):
+            return None
+
+        def codegen(context, builder, signature, args):
+            pointer, _, _ = _pointer(context, builder, signature.args[0], args[0],
+                                     signature.args[1:-1], args[1:-1])
+            value = context.cast(builder, args[-1], signature.args[-1], signature.args[0].dtype)
+            builder.store(value, pointer)
+            return context.get_dummy_value()
+
+        return types.void(array, *indices, value), codegen
+
+    return _intrinsic(typer, ["array"] + [f"i{k}" for k in range(count)] + ["value"],
+                      f"set{count}")
+
+
+def _intrinsic(typer, names, name):
+    # numba folds an intrinsic's arguments by its Python signature: one parameter each
+    parameters = [inspect.Parameter(p, inspect.Parameter.POSITIONAL_OR_KEYWORD)
+                  for p in ["typingctx", *names]]
+    typer.__signature__ = inspect.Signature(parameters)
+    typer.__name__ = name
+    return intrinsic(typer)
+
+
+_MAX_DIMENSIONS = 4
+_ACCESS = {f"_amm_get{k}": _getter(k) for k in range(1, _MAX_DIMENSIONS + 1)}
+_ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1)})
+
+
+class _Rewrite(ast.NodeTransformer):
+    """``a[i, j]`` → ``_amm_get2(a, i, j)``, ``a[i] = v`` → ``_amm_set1(a, i, v)``,
+    ``a[i] += v`` → ``_amm_set1(a, i, _amm_get1(a, i) + v)`` (what numba computes for a
+    float), ``a[i], b[j] = u, v`` → temporaries first, then the stores in order."""
+
+    def __init__(self):
+        self.temporaries = 0
+
+    @staticmethod
+    def _indices(node: ast.Subscript) -> list[ast.expr] | None:
+        if isinstance(node.value, ast.Attribute):
+            return None  # a.shape[0]: a tuple, left to numba
+        index = node.slice
+        indices = list(index.elts) if isinstance(index, ast.Tuple) else [index]
+        if any(isinstance(i, (ast.Slice, ast.Starred)) for i in indices):
+            return None
+        for i in indices:
+            if (isinstance(i, ast.UnaryOp) and isinstance(i.op, ast.USub)
+                    and isinstance(i.operand, ast.Constant)):
+                raise ValueError(f"line {i.lineno}: a negative index has no wraparound in "
+                                 "the compiled kernels")
+        if len(indices) > _MAX_DIMENSIONS:
+            return None
+        return indices
+
+    @staticmethod
+    def _name(name, context, like):
+        return ast.copy_location(ast.Name(name, context), like)
+
+    def _call(self, name, args, like):
+        return ast.copy_location(ast.Call(self._name(name, ast.Load(), like), args, []), like)
+
+    def visit_Subscript(self, node):
+        self.generic_visit(node)
+        indices = self._indices(node)
+        if not isinstance(node.ctx, ast.Load) or indices is None:
+            return node
+        return self._call(f"_amm_get{len(indices)}", [node.value, *indices], node)
+
+    def _store(self, target, value, like):
+        indices = self._indices(target)
+        if indices is None:
+            return None
+        call = self._call(f"_amm_set{len(indices)}", [target.value, *indices, value], like)
+        return ast.copy_location(ast.Expr(call), like)
+
+    def visit_Assign(self, node):
+        self.generic_visit(node)
+        if len(node.targets) != 1:
+            return node
+        (target,) = node.targets
+        if isinstance(target, ast.Subscript):
+            return self._store(target, node.value, node) or node
+        if (isinstance(target, ast.Tuple) and isinstance(node.value, ast.Tuple)
+                and any(isinstance(t, ast.Subscript) for t in target.elts)
+                and len(target.elts) == len(node.value.elts)):
+            names = []
+            statements = []
+            for value in node.value.elts:
+                name = f"_amm_value{self.temporaries}"
+                self.temporaries += 1
+                names.append(name)
+                statements.append(ast.copy_location(
+                    ast.Assign([self._name(name, ast.Store(), node)], value), node))
+            for t, name in zip(target.elts, names, strict=True):
+                load = self._name(name, ast.Load(), node)
+                if isinstance(t, ast.Subscript):
+                    store = self._store(t, load, node)
+                    if store is None:
+                        return node
+                    statements.append(store)
+                else:
+                    statements.append(ast.copy_location(ast.Assign([t], load), node))
+            return statements
+        return node
+
+    def visit_AugAssign(self, node):
+        self.generic_visit(node)
+        if not isinstance(node.target, ast.Subscript):
+            return node
+        indices = self._indices(node.target)
+        if indices is None:
+            return node
+        current = self._call(f"_amm_get{len(indices)}", [node.target.value, *indices], node)
+        value = ast.copy_location(ast.BinOp(current, node.op, node.value), node)
+        return self._store(node.target, value, node)
+
+
+def lean_elements(function):
+    """``function`` with its element subscripts rewritten (module docstring), compiled from
+    its own file and lines so that numba's cache and its error messages point there. Without
+    its source (a frozen install), ``function`` itself."""
+    try:
+        lines, first = inspect.getsourcelines(function)
+        filename = inspect.getsourcefile(function)
+    except (OSError, TypeError):
+        return function
+    tree = ast.parse(textwrap.dedent("".join(lines)))
+    definition = tree.body[0]
+    definition.decorator_list = []
+    # (every node the rewrite makes has its statement's location)
+    tree = _Rewrite().visit(tree)
+    ast.increment_lineno(tree, first - 1)
+    namespace = dict(function.__globals__)
+    namespace.update(_ACCESS)
+    exec(compile(tree, filename, "exec"), namespace)
+    rewritten = namespace[function.__name__]
+    rewritten.__qualname__ = function.__qualname__
+    rewritten.__module__ = function.__module__
+    return rewritten
