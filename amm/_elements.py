@@ -13,7 +13,7 @@ What changes against numpy indexing, on purpose: no wraparound (``a[-1]`` would 
 the array: the rewrite refuses a negative literal) and no bounds check even under
 ``NUMBA_BOUNDSCHECK=1``. A subscript with fewer indices than the array has dimensions is a
 view, as in numpy (``prop[0]`` of a 3-D array is its first 2-D block); slices are left to
-numba, and so are the subscripts of attributes (``a.shape[1]``, a tuple).
+numba. A tuple's entry at a constant position (``a.shape[1]``) is read directly too.
 """
 
 from __future__ import annotations
@@ -67,6 +67,15 @@ def _view(context, builder, signature, ary, shape, pointer):
 
 def _getter(count: int):
     def typer(typingctx, array, *indices):
+        if (count == 1 and isinstance(array, types.UniTuple)
+                and isinstance(indices[0], types.IntegerLiteral)):
+            # a.shape[1]: the tuple's entry (numba's own getitem compiles an overload for it)
+            position = indices[0].literal_value
+
+            def entry(context, builder, signature, args):
+                return builder.extract_value(args[0], position)
+
+            return array.dtype(array, indices[0]), entry
         if len(indices) != count or not _accepts(array, indices):
             return None
         if count == array.ndim:
@@ -130,8 +139,6 @@ class _Rewrite(ast.NodeTransformer):
 
     @staticmethod
     def _indices(node: ast.Subscript) -> list[ast.expr] | None:
-        if isinstance(node.value, ast.Attribute):
-            return None  # a.shape[0]: a tuple, left to numba
         index = node.slice
         indices = list(index.elts) if isinstance(index, ast.Tuple) else [index]
         if any(isinstance(i, (ast.Slice, ast.Starred)) for i in indices):

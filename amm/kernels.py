@@ -79,10 +79,14 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     the option (private ``_nrt``), the function is compiled as usual. ``wrapper=False``: no
     CPython wrapper, for a function only compiled code calls (less to compile). No C-callable
     wrapper either: nothing here takes a function's C address (:func:`call_rhs` calls numba's
-    own entry point), and each wrapper is code to lower, optimize and emit.
+    own entry point), and each wrapper is code to lower, optimize and emit. No rewrites
+    (``no_rewrites``): the kernels have none of what numba's IR rewrites are for (array
+    expressions, constant subscripts, prints, raises; their element subscripts are
+    :mod:`amm._elements`' already), and the passes cost ~0.15 s of a cold start. The
+    function's element subscripts are rewritten first (:func:`amm._elements.lean_elements`).
     """
     options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
-                   no_cfunc_wrapper=True)
+                   no_cfunc_wrapper=True, no_rewrites=True)
     if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
         options["_nrt"] = False
     compile_ = nb.njit(signature, **options)
