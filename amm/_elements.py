@@ -6,8 +6,10 @@ of the whole array structure, the negative-index wraparound of each index, the s
 LLVM then has to clean up again. The kernels index C-contiguous arrays with non-negative
 integers only, so :func:`lean_elements` rewrites, before numba sees it, every subscript of a
 compiled function into an intrinsic that does just that: one typing template and a
-multiply-add per index (measured on ``amm.kernels._full``: 0.53 → 0.40 s of compile, the
-same machine code after optimization; docs/guide/performance.md).
+multiply-add per index (measured on ``amm.kernels._full``: 0.53 → 0.40 s of compile; the
+samples of every maneuver path bit-identical and the speed per call unchanged,
+docs/guide/performance.md). Two-argument ``min`` and ``max`` become intrinsics too: numba's
+own code for them, without compiling its overload of the builtins.
 
 What changes against numpy indexing, on purpose: no wraparound (``a[-1]`` would read before
 the array: the rewrite refuses a negative literal) and no bounds check even under
@@ -20,9 +22,11 @@ from __future__ import annotations
 
 import ast
 import inspect
+import operator
 import textwrap
 
 from numba.core import cgutils, types
+from numba.cpython.builtins import do_minmax
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
@@ -124,13 +128,32 @@ def _intrinsic(typer, names, name):
     return intrinsic(typer)
 
 
+def _extremum(compare, name):
+    def typer(typingctx, first, second):
+        if not (isinstance(first, types.Number) and isinstance(second, types.Number)):
+            return None
+        result = typingctx.unify_types(first, second)
+
+        def codegen(context, builder, signature, args):
+            return do_minmax(context, builder, list(signature.args), list(args), compare)
+
+        return result(first, second), codegen
+
+    return _intrinsic(typer, ["first", "second"], name)
+
+
 _MAX_DIMENSIONS = 4
 _ACCESS = {f"_amm_get{k}": _getter(k) for k in range(1, _MAX_DIMENSIONS + 1)}
 _ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1)})
+# min(a, b) and max(a, b) of two numbers: numba's own code for them (Python's choice between
+# equal values and NaN kept), without compiling its overload of the builtins
+_ACCESS.update(_amm_min=_extremum(operator.lt, "min2"), _amm_max=_extremum(operator.gt, "max2"))
+_EXTREMA = {"min": "_amm_min", "max": "_amm_max"}
 
 
 class _Rewrite(ast.NodeTransformer):
     """``a[i, j]`` → ``_amm_get2(a, i, j)``, ``a[i] = v`` → ``_amm_set1(a, i, v)``,
+    ``min(a, b)`` → ``_amm_min(a, b)``,
     ``a[i] += v`` → ``_amm_set1(a, i, _amm_get1(a, i) + v)`` (what numba computes for a
     float), ``a[i], b[j] = u, v`` → temporaries first, then the stores in order."""
 
@@ -158,6 +181,14 @@ class _Rewrite(ast.NodeTransformer):
 
     def _call(self, name, args, like):
         return ast.copy_location(ast.Call(self._name(name, ast.Load(), like), args, []), like)
+
+    def visit_Call(self, node):
+        self.generic_visit(node)
+        if (isinstance(node.func, ast.Name) and node.func.id in _EXTREMA
+                and len(node.args) == 2 and not node.keywords
+                and not any(isinstance(a, ast.Starred) for a in node.args)):
+            return self._call(_EXTREMA[node.func.id], node.args, node)
+        return node
 
     def visit_Subscript(self, node):
         self.generic_visit(node)
