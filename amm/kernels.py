@@ -38,7 +38,7 @@ from numba.core import cgutils, types
 from numba.core import cpu as _cpu
 from numba.extending import intrinsic
 
-from ._elements import lean_elements
+from ._lean_ops import lean_ops
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
@@ -82,8 +82,9 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     own entry point), and each wrapper is code to lower, optimize and emit. No rewrites
     (``no_rewrites``): the kernels have none of what numba's IR rewrites are for (array
     expressions, constant subscripts, prints, raises; their element subscripts are
-    :mod:`amm._elements`' already), and the passes cost ~0.15 s of a cold start. The
-    function's element subscripts are rewritten first (:func:`amm._elements.lean_elements`).
+    :mod:`amm._lean_ops`' already), and the passes cost ~0.15 s of a cold start. The
+    function's subscripts and scalar operators are rewritten first
+    (:func:`amm._lean_ops.lean_ops`).
     """
     options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
                    no_cfunc_wrapper=True, no_rewrites=True)
@@ -92,7 +93,7 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     compile_ = nb.njit(signature, **options)
     if nb.config.DISABLE_JIT:
         return compile_
-    return lambda function: compile_(lean_elements(function))
+    return lambda function: compile_(lean_ops(function))
 
 
 inline = nb.njit(inline="always", error_model="numpy")

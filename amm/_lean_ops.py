@@ -1,21 +1,29 @@
-"""Array element access for the compiled kernels, cheaper for numba to compile.
+"""The kernels' element access and scalar operators, rewritten to be cheaper for numba to compile.
 
 numba types ``a[i, j]`` by trying every ``getitem`` implementation it knows (strings, typed
 lists and dicts, literal lists, …, then arrays) and lowers it to ~55 LLVM instructions (a copy
 of the whole array structure, the negative-index wraparound of each index, the strides), which
-LLVM then has to clean up again. The kernels index C-contiguous arrays with non-negative
-integers only, so :func:`lean_elements` rewrites, before numba sees it, every subscript of a
-compiled function into an intrinsic that does just that: one typing template and a
-multiply-add per index (measured on ``amm.kernels._full``: 0.53 → 0.40 s of compile; the
-samples of every maneuver path bit-identical and the speed per call unchanged,
-docs/guide/performance.md). Two-argument ``min`` and ``max`` become intrinsics too: numba's
-own code for them, without compiling its overload of the builtins.
+LLVM then has to clean up again. A binary operator on two floats is typed by trying, among
+others, numpy's ufunc rules (which resolve a ufunc loop before finding no array), and its
+lowering types it again up to four times. :func:`lean_ops` rewrites a compiled function's
+source, before numba sees it, so that
+
+- element subscripts of C-contiguous arrays (non-negative integer indices, as the kernels
+  use) are intrinsics doing a multiply-add per index, a subscript with fewer indices than
+  dimensions a view (``prop[0]`` of a 3-D array is its first 2-D block), a tuple's entry at
+  a constant position (``a.shape[1]``) read directly;
+- ``+ - * /`` and the six comparisons are intrinsics that, for float64 and int64 operands,
+  call numba's own lowering of the operator on the type its typing picks (anything else is
+  resolved as numba resolves it);
+- two-argument ``min``/``max`` are numba's own code for them, without compiling the overload.
+
+Measured (docs/guide/performance.md): 6.9 → 5.7 s of CPU for the cold start of every
+maneuver path, the samples of every path bit-identical, the speed per call unchanged.
 
 What changes against numpy indexing, on purpose: no wraparound (``a[-1]`` would read before
 the array: the rewrite refuses a negative literal) and no bounds check even under
-``NUMBA_BOUNDSCHECK=1``. A subscript with fewer indices than the array has dimensions is a
-view, as in numpy (``prop[0]`` of a 3-D array is its first 2-D block); slices are left to
-numba. A tuple's entry at a constant position (``a.shape[1]``) is read directly too.
+``NUMBA_BOUNDSCHECK=1``; slices are left to numba. numba's cache does not see this module:
+after editing it, clear the caches (``NUMBA_CACHE_DIR`` or the ``__pycache__`` folders).
 """
 
 from __future__ import annotations
@@ -26,11 +34,12 @@ import operator
 import textwrap
 
 from numba.core import cgutils, types
+from numba.core.typing.templates import signature as signature_of
 from numba.cpython.builtins import do_minmax
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
-__all__ = ["lean_elements"]
+__all__ = ["lean_ops"]
 
 
 def _accepts(array, indices) -> bool:
@@ -142,6 +151,46 @@ def _extremum(compare, name):
     return _intrinsic(typer, ["first", "second"], name)
 
 
+_FAST = (types.float64, types.int64)
+
+
+def _operator(op, name, comparison: bool):
+    """``op(left, right)``: for float64 and int64 operands numba's own lowering of the operator
+    on the unified type (what its typing picks for them), without its search of every
+    implementation of the operator (numba's lowering of a binary operator searches again,
+    up to four times); anything else resolved as numba resolves it."""
+
+    def typer(typingctx, left, right):
+        fast = left in _FAST and right in _FAST and (
+            op is not operator.truediv or left == right == types.float64)
+        if fast:
+            common = typingctx.unify_types(left, right)
+            operands, result, key = (common, common), (types.boolean if comparison else common), op
+        else:
+            signature = typingctx.resolve_function_type(op, (left, right), {})
+            if signature is None:
+                return None
+            operands, result = signature.args, signature.return_type
+            key = typingctx.resolve_value_type(op)
+
+        def codegen(context, builder, signature, args):
+            impl = context.get_function(key, signature_of(result, *operands))
+            values = [context.cast(builder, v, t, o)
+                      for v, t, o in zip(args, signature.args, operands, strict=True)]
+            return impl(builder, values)
+
+        return result(left, right), codegen
+
+    return _intrinsic(typer, ["left", "right"], name)
+
+
+_ARITHMETIC = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+               ast.Div: operator.truediv}
+_COMPARISONS = {ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt,
+                ast.GtE: operator.ge, ast.Eq: operator.eq, ast.NotEq: operator.ne}
+_OPERATORS = {kind: (f"_amm_{op.__name__}", op, kind in _COMPARISONS)
+              for kind, op in {**_ARITHMETIC, **_COMPARISONS}.items()}
+
 _MAX_DIMENSIONS = 4
 _ACCESS = {f"_amm_get{k}": _getter(k) for k in range(1, _MAX_DIMENSIONS + 1)}
 _ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1)})
@@ -149,13 +198,16 @@ _ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1
 # equal values and NaN kept), without compiling its overload of the builtins
 _ACCESS.update(_amm_min=_extremum(operator.lt, "min2"), _amm_max=_extremum(operator.gt, "max2"))
 _EXTREMA = {"min": "_amm_min", "max": "_amm_max"}
+_ACCESS.update({name: _operator(op, name, comparison)
+                for name, op, comparison in _OPERATORS.values()})
 
 
 class _Rewrite(ast.NodeTransformer):
     """``a[i, j]`` → ``_amm_get2(a, i, j)``, ``a[i] = v`` → ``_amm_set1(a, i, v)``,
-    ``min(a, b)`` → ``_amm_min(a, b)``,
-    ``a[i] += v`` → ``_amm_set1(a, i, _amm_get1(a, i) + v)`` (what numba computes for a
-    float), ``a[i], b[j] = u, v`` → temporaries first, then the stores in order."""
+    ``x * y`` → ``_amm_mul(x, y)``, ``x < y`` → ``_amm_lt(x, y)``, ``min(a, b)`` →
+    ``_amm_min(a, b)``, ``a[i] += v`` → ``_amm_set1(a, i, _amm_add(_amm_get1(a, i), v))``
+    and ``x += v`` → ``x = _amm_add(x, v)`` (what numba computes for a number),
+    ``a[i], b[j] = u, v`` → temporaries first, then the stores in order."""
 
     def __init__(self):
         self.temporaries = 0
@@ -181,6 +233,22 @@ class _Rewrite(ast.NodeTransformer):
 
     def _call(self, name, args, like):
         return ast.copy_location(ast.Call(self._name(name, ast.Load(), like), args, []), like)
+
+    def _binary(self, kind, left, right, like):
+        if type(kind) in _OPERATORS:
+            return self._call(_OPERATORS[type(kind)][0], [left, right], like)
+        return ast.copy_location(ast.BinOp(left, kind, right), like)
+
+    def visit_BinOp(self, node):
+        self.generic_visit(node)
+        return self._binary(node.op, node.left, node.right, node)
+
+    def visit_Compare(self, node):
+        self.generic_visit(node)
+        if len(node.ops) != 1 or type(node.ops[0]) not in _OPERATORS:
+            return node
+        return self._call(_OPERATORS[type(node.ops[0])][0], [node.left, node.comparators[0]],
+                          node)
 
     def visit_Call(self, node):
         self.generic_visit(node)
@@ -236,18 +304,26 @@ class _Rewrite(ast.NodeTransformer):
 
     def visit_AugAssign(self, node):
         self.generic_visit(node)
+        if isinstance(node.target, ast.Name):
+            if type(node.op) not in _OPERATORS:
+                return node
+            # x += y of a number: x = x + y, what numba does for an immutable value
+            current = self._name(node.target.id, ast.Load(), node)
+            value = self._binary(node.op, current, node.value, node)
+            return ast.copy_location(
+                ast.Assign([self._name(node.target.id, ast.Store(), node)], value), node)
         if not isinstance(node.target, ast.Subscript):
             return node
         indices = self._indices(node.target)
         if indices is None:
             return node
         current = self._call(f"_amm_get{len(indices)}", [node.target.value, *indices], node)
-        value = ast.copy_location(ast.BinOp(current, node.op, node.value), node)
+        value = self._binary(node.op, current, node.value, node)
         return self._store(node.target, value, node)
 
 
-def lean_elements(function):
-    """``function`` with its element subscripts rewritten (module docstring), compiled from
+def lean_ops(function):
+    """``function`` with its subscripts and operators rewritten (module docstring), compiled from
     its own file and lines so that numba's cache and its error messages point there. Without
     its source (a frozen install), ``function`` itself."""
     try:
