@@ -30,16 +30,22 @@ from __future__ import annotations
 
 import ast
 import inspect
+import math
 import operator
 import textwrap
 
+import numpy as np
 from numba.core import cgutils, types
+from numba.core.imputils import impl_ret_borrowed
 from numba.core.typing.templates import signature as signature_of
 from numba.cpython.builtins import do_minmax
 from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
-__all__ = ["lean_ops"]
+__all__ = ["lean_ops", "block", "blocks"]
+
+_MAX_DIMENSIONS = 4
+_ALIGN = 8  # float64 entries in 64 bytes
 
 
 def _accepts(array, indices) -> bool:
@@ -63,19 +69,73 @@ def _pointer(context, builder, arraytype, array, indextypes, indices):
 
 
 def _view(context, builder, signature, ary, shape, pointer):
-    viewtype = signature.return_type
+    count = signature.args[0].ndim - signature.return_type.ndim
+    return _strided(context, builder, signature.return_type, pointer, shape[count:], ary)
+
+
+def _strided(context, builder, viewtype, pointer, shape, owner):
+    """A C-contiguous array of ``viewtype`` at ``pointer`` with ``shape``, owned by ``owner``."""
     view = make_array(viewtype)(context, builder)
-    count = signature.args[0].ndim - viewtype.ndim
     itemsize = context.get_constant(types.intp, context.get_abi_sizeof(
         context.get_data_type(viewtype.dtype)))
     strides = []
     stride = itemsize
-    for extent in reversed(shape[count:]):
+    for extent in reversed(shape):
         strides.insert(0, stride)
         stride = builder.mul(stride, extent)
-    populate_array(view, data=pointer, shape=shape[count:], strides=strides,
-                   itemsize=itemsize, meminfo=ary.meminfo, parent=ary.parent)
-    return view._getvalue()
+    populate_array(view, data=pointer, shape=list(shape), strides=strides, itemsize=itemsize,
+                   meminfo=owner.meminfo, parent=owner.parent)
+    # a new reference to the owner's memory where numba counts references (a no-op in the
+    # kernels, compiled without)
+    return impl_ret_borrowed(context, builder, viewtype, view._getvalue())
+
+
+@intrinsic
+def block(typingctx, buffer, layout, index, ndim):
+    """Block ``index`` of the 1-D C-contiguous ``buffer`` as a C-contiguous ``ndim``-D array
+    (a view): ``layout[index]`` = (start, extent 0, extent 1, …), as :func:`blocks` lays
+    them out. One array argument instead of many: numba's Python wrapper of a function
+    unboxes each array argument with its own error path (~5 ms of compile each)."""
+    if not (isinstance(buffer, types.Array) and buffer.ndim == 1 and buffer.layout == "C"
+            and isinstance(layout, types.Array) and layout.ndim == 2
+            and layout.layout == "C" and isinstance(layout.dtype, types.Integer)
+            and isinstance(index, types.Integer) and isinstance(ndim, types.IntegerLiteral)):
+        return None
+    count = ndim.literal_value
+    result = buffer.copy(ndim=count, layout="C")
+
+    def codegen(context, builder, signature, args):
+        owner = make_array(signature.args[0])(context, builder, args[0])
+        table = make_array(signature.args[1])(context, builder, args[1])
+        row = builder.mul(context.cast(builder, args[2], signature.args[2], types.intp),
+                          cgutils.unpack_tuple(builder, table.shape, 2)[1])
+
+        def entry(column):
+            pointer = builder.gep(table.data, [builder.add(
+                row, context.get_constant(types.intp, column))])
+            return context.cast(builder, builder.load(pointer), signature.args[1].dtype,
+                                types.intp)
+
+        shape = [entry(1 + axis) for axis in range(count)]
+        pointer = builder.gep(owner.data, [entry(0)])
+        return _strided(context, builder, signature.return_type, pointer, shape, owner)
+
+    return result(buffer, layout, index, ndim), codegen
+
+
+def blocks(shapes) -> tuple[np.ndarray, np.ndarray]:
+    """One zero buffer for arrays of the given ``shapes`` (at most 4-D) and its layout for
+    :func:`block`: row k = (start, extents of shape k, 1 for the axes it lacks)."""
+    rows = []
+    start = 0
+    for shape in shapes:
+        rows.append((start, *shape) + (1,) * (_MAX_DIMENSIONS - len(shape)))
+        # every block on a 64-byte boundary (a cache line): the vectorized loops see their
+        # arrays at least as aligned as separately allocated ones
+        start += -(-math.prod(shape) // _ALIGN) * _ALIGN
+    raw = np.zeros(start + _ALIGN)
+    skip = (-raw.ctypes.data // raw.itemsize) % _ALIGN
+    return raw[skip:skip + max(start, 1)], np.array(rows, dtype=np.int64)
 
 
 def _getter(count: int):
@@ -191,7 +251,6 @@ _COMPARISONS = {ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt,
 _OPERATORS = {kind: (f"_amm_{op.__name__}", op, kind in _COMPARISONS)
               for kind, op in {**_ARITHMETIC, **_COMPARISONS}.items()}
 
-_MAX_DIMENSIONS = 4
 _ACCESS = {f"_amm_get{k}": _getter(k) for k in range(1, _MAX_DIMENSIONS + 1)}
 _ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1)})
 # min(a, b) and max(a, b) of two numbers: numba's own code for them (Python's choice between

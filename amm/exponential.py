@@ -39,6 +39,7 @@ import numpy as np
 import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
+from ._lean_ops import block, blocks
 from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "workspace",
@@ -49,10 +50,7 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, _IVEC, _VEC)
-_ARR3, _ARR4 = nb.float64[:, :, ::1], nb.float64[:, :, :, ::1]
-WORKSPACE_TYPES = (_VEC, _MAT, _MAT, _MAT, _VEC, _MAT, _MAT, _MAT, _MAT, _MAT, _ARR4, _ARR3,
-                   _MAT, _MAT, _MAT, _MAT, _VEC, _VEC, _MAT, _ARR3, _MAT, _MAT, _MAT, _MAT,
-                   _MAT, _VEC)
+WORKSPACE_TYPES = (_VEC, nb.int64[:, ::1])
 _INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
     nb.types.Tuple(SPLIT_TYPES), _F, _F, _F, nb.boolean, _I, _MAT, _VEC,
@@ -503,15 +501,15 @@ def workspace(n_state: int, split: tuple, system: tuple) -> tuple:
     code; docs/guide/performance.md). What :func:`integrate` reads it writes first in each
     call, except the entries of ``table`` that stay zero, so one workspace serves all the
     chunks of a run."""
-    n, m, z = n_state, split[0].size, np.zeros
-    # omega, work, physical, derivative, accel, modal, loads, half, full, check, table, prop,
-    # defect, dense_phi, error_time, dense_prop, scratch, undamped, quarter, trig,
-    # dense_trig, y_new, y_old, error_modal, error_physical, error_time_physical
-    return (z(m), z((WORK_ROWS, int(system[0][5]))), z((1, n)), z((1, n)), z(m),
-            z((3, 2 * m)), z((7, m)), z((8, m)), z((8, m)), z((8, m)), z((6, 5, 2, m)),
-            z((3, 3, m)), z((2, m)), z((6, m)), z((1, 2 * m)), z((3, m)), z(6), z(m),
-            z((3, m)), z((3, 3, m)), z((3, m)), z((1, n)), z((1, n)), z((1, 2 * m)),
-            z((1, n)), z(n))
+    n, m = n_state, split[0].size
+    # in the order integrate takes them: omega, work, physical, derivative, accel, modal,
+    # loads, half, full, check, table, prop, defect, dense_phi, error_time, dense_prop,
+    # scratch, undamped, quarter, trig, dense_trig, y_new, y_old, error_modal,
+    # error_physical, error_time_physical; one buffer (amm._lean_ops.blocks)
+    return blocks([(m,), (WORK_ROWS, int(system[0][5])), (1, n), (1, n), (m,), (3, 2 * m),
+                   (7, m), (8, m), (8, m), (8, m), (6, 5, 2, m), (3, 3, m), (2, m), (6, m),
+                   (1, 2 * m), (3, m), (6,), (m,), (3, m), (3, 3, m), (3, m), (1, n), (1, n),
+                   (1, 2 * m), (1, n), (n,)])
 
 
 @jit(_INTEGRATE_SIG, refcounts=False)
@@ -533,9 +531,35 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     lean = lean_flag[0] != 0
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
     per_step = lean_flag.size > 1 and lean_flag[1] != 0
-    (omega, work, physical, derivative, accel, modal, loads, half, full, check, table, prop,
-     defect, dense_phi, error_time, dense_prop, scratch, undamped, quarter, trig, dense_trig,
-     y_new, y_old, error_modal, error_physical, error_time_physical) = arrays
+    # the work arrays: views of one buffer (an array argument each would cost numba's
+    # Python wrapper ~0.15 s more compile), in workspace()'s order
+    buffer, layout = arrays
+    omega = block(buffer, layout, 0, 1)
+    work = block(buffer, layout, 1, 2)
+    physical = block(buffer, layout, 2, 2)
+    derivative = block(buffer, layout, 3, 2)
+    accel = block(buffer, layout, 4, 1)
+    modal = block(buffer, layout, 5, 2)
+    loads = block(buffer, layout, 6, 2)
+    half = block(buffer, layout, 7, 2)
+    full = block(buffer, layout, 8, 2)
+    check = block(buffer, layout, 9, 2)
+    table = block(buffer, layout, 10, 4)
+    prop = block(buffer, layout, 11, 3)
+    defect = block(buffer, layout, 12, 2)
+    dense_phi = block(buffer, layout, 13, 2)
+    error_time = block(buffer, layout, 14, 2)
+    dense_prop = block(buffer, layout, 15, 2)
+    scratch = block(buffer, layout, 16, 1)
+    undamped = block(buffer, layout, 17, 1)
+    quarter = block(buffer, layout, 18, 2)
+    trig = block(buffer, layout, 19, 3)
+    dense_trig = block(buffer, layout, 20, 2)
+    y_new = block(buffer, layout, 21, 2)
+    y_old = block(buffer, layout, 22, 2)
+    error_modal = block(buffer, layout, 23, 2)
+    error_physical = block(buffer, layout, 24, 2)
+    error_time_physical = block(buffer, layout, 25, 1)
     m = mu.size
     n = y0.size
     lowest_damped = math.inf

@@ -58,3 +58,30 @@ def test_a_negative_literal_index_is_refused():
 
     with pytest.raises(ValueError, match="negative index"):
         lean_ops(last)
+
+
+def test_blocks_are_disjoint_views_of_one_buffer_with_their_shapes():
+    from amm._lean_ops import block, blocks
+
+    @nb.njit(nb.float64(nb.float64[::1], nb.int64[:, ::1]))
+    def fill(buffer, layout):
+        first, second, third = block(buffer, layout, 0, 1), block(buffer, layout, 1, 2), \
+            block(buffer, layout, 2, 3)
+        for i in range(first.shape[0]):
+            first[i] = 1.0 + i
+        for i in range(second.shape[0]):
+            for j in range(second.shape[1]):
+                second[i, j] = 10.0 * (i + 1) + j
+        third[1, 2, 3] = 7.0
+        return float(third.shape[0] * 100 + third.shape[1] * 10 + third.shape[2])
+
+    shapes = [(3,), (2, 5), (2, 3, 4)]
+    buffer, layout = blocks(shapes)
+    assert fill(buffer, layout) == 234.0
+    views = [buffer[start:start + int(np.prod(shape))].reshape(shape)
+             for start, shape in zip(layout[:, 0], shapes, strict=True)]
+    np.testing.assert_array_equal(views[0], [1.0, 2.0, 3.0])
+    np.testing.assert_array_equal(views[1], 10.0 * np.arange(1, 3)[:, None] + np.arange(5))
+    assert views[2][1, 2, 3] == 7.0 and np.count_nonzero(views[2]) == 1
+    assert buffer.ctypes.data % 64 == 0 and np.all(layout[:, 0] % 8 == 0)
+    assert np.count_nonzero(buffer) == 3 + 10 + 1  # nothing written outside the blocks
