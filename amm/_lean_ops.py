@@ -35,7 +35,7 @@ import operator
 import textwrap
 
 import numpy as np
-from numba.core import cgutils, types
+from numba.core import types
 from numba.core.imputils import impl_ret_borrowed
 from numba.core.typing.templates import signature as signature_of
 from numba.cpython.builtins import do_minmax
@@ -54,10 +54,29 @@ def _accepts(array, indices) -> bool:
             and all(isinstance(i, types.Integer) for i in indices))
 
 
+class _Fields:
+    """The fields of an array value the intrinsics use, read from the value itself (numba's
+    array proxy stores the whole structure to the stack first: more to lower and for LLVM
+    to clean up)."""
+
+    __slots__ = ("data", "shape", "meminfo", "parent")
+
+    def __init__(self, context, builder, arraytype, value):
+        model = context.data_model_manager[arraytype]
+
+        def field(name):
+            return builder.extract_value(value, model.get_field_position(name))
+
+        self.data, self.meminfo, self.parent = field("data"), field("meminfo"), field("parent")
+        position = model.get_field_position("shape")
+        self.shape = [builder.extract_value(value, [position, axis])
+                      for axis in range(arraytype.ndim)]
+
+
 def _pointer(context, builder, arraytype, array, indextypes, indices):
-    """Address of a[indices] (a C-contiguous, every index in range) and the array proxy."""
-    ary = make_array(arraytype)(context, builder, array)
-    shape = cgutils.unpack_tuple(builder, ary.shape, arraytype.ndim)
+    """Address of a[indices] (a C-contiguous, every index in range) and the array's fields."""
+    fields = _Fields(context, builder, arraytype, array)
+    shape = fields.shape
     flat = None
     for axis, (value, kind) in enumerate(zip(indices, indextypes, strict=True)):
         value = context.cast(builder, value, kind, types.intp)
@@ -65,12 +84,12 @@ def _pointer(context, builder, arraytype, array, indextypes, indices):
     count = len(indices)
     for axis in range(count, arraytype.ndim):
         flat = builder.mul(flat, shape[axis])  # a view: the block's first element
-    return builder.gep(ary.data, [flat]), ary, shape
+    return builder.gep(fields.data, [flat]), fields, shape
 
 
-def _view(context, builder, signature, ary, shape, pointer):
+def _view(context, builder, signature, fields, shape, pointer):
     count = signature.args[0].ndim - signature.return_type.ndim
-    return _strided(context, builder, signature.return_type, pointer, shape[count:], ary)
+    return _strided(context, builder, signature.return_type, pointer, shape[count:], fields)
 
 
 def _strided(context, builder, viewtype, pointer, shape, owner):
@@ -105,10 +124,10 @@ def block(typingctx, buffer, layout, index, ndim):
     result = buffer.copy(ndim=count, layout="C")
 
     def codegen(context, builder, signature, args):
-        owner = make_array(signature.args[0])(context, builder, args[0])
-        table = make_array(signature.args[1])(context, builder, args[1])
+        owner = _Fields(context, builder, signature.args[0], args[0])
+        table = _Fields(context, builder, signature.args[1], args[1])
         row = builder.mul(context.cast(builder, args[2], signature.args[2], types.intp),
-                          cgutils.unpack_tuple(builder, table.shape, 2)[1])
+                          table.shape[1])
 
         def entry(column):
             pointer = builder.gep(table.data, [builder.add(
