@@ -32,7 +32,6 @@ import ast
 import inspect
 import math
 import operator
-import textwrap
 
 import numpy as np
 from numba.core import types
@@ -400,21 +399,40 @@ class _Rewrite(ast.NodeTransformer):
         return self._store(node.target, value, node)
 
 
+def _definitions(filename: str) -> dict:
+    """The function definitions of a source file by the line they start on (their first
+    decorator's): the file is parsed once for all its kernels, not once per function."""
+    with open(filename, encoding="utf-8") as source:
+        tree = ast.parse(source.read(), filename)
+    return {(node.decorator_list[0].lineno if node.decorator_list else node.lineno): node
+            for node in ast.walk(tree) if isinstance(node, ast.FunctionDef)}
+
+
+# the parsed kernel files of this process, until each of their functions is rewritten
+_PARSED: dict[str, dict] = {}
+
+
 def lean_ops(function):
-    """``function`` with its subscripts and operators rewritten (module docstring), compiled from
-    its own file and lines so that numba's cache and its error messages point there. Without
-    its source (a frozen install), ``function`` itself."""
+    """``function`` with its subscripts and operators rewritten (module docstring), compiled
+    from its own file and lines so that numba's cache and its error messages point there.
+    Without its source (a frozen install), ``function`` itself."""
+    filename = function.__code__.co_filename
+    first = function.__code__.co_firstlineno
     try:
-        lines, first = inspect.getsourcelines(function)
-        filename = inspect.getsourcefile(function)
-    except (OSError, TypeError):
+        # a definition is taken from its file's parse (the rewrite changes it); a function
+        # decorated a second time has its file parsed again
+        if filename not in _PARSED:
+            _PARSED[filename] = _definitions(filename)
+        definition = _PARSED[filename].pop(first, None)
+        if definition is None:
+            definition = _definitions(filename).get(first)
+    except (OSError, SyntaxError):
+        definition = None
+    if definition is None or definition.name != function.__name__:
         return function
-    tree = ast.parse(textwrap.dedent("".join(lines)))
-    definition = tree.body[0]
     definition.decorator_list = []
     # (every node the rewrite makes has its statement's location)
-    tree = _Rewrite().visit(tree)
-    ast.increment_lineno(tree, first - 1)
+    tree = _Rewrite().visit(ast.Module([definition], []))
     namespace = dict(function.__globals__)
     namespace.update(_ACCESS)
     exec(compile(tree, filename, "exec"), namespace)
