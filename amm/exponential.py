@@ -19,12 +19,15 @@ stiff order four (SIAM J. Numer. Anal. 43, 2005; Acta Numerica 19, 2010, §2.3),
 difference between the fourth-order result and the three-node exponential quadrature that
 uses ``N`` at the new point (evaluated anyway: it is the next step's first stage), an
 estimate of order h⁴ measured in the physical coordinates with the same norm as the DOP853
-path (in the full model, the estimate times h/h_ref: :attr:`ModalSplit.per_step`). Samples
-between steps come from the same quadrature with the φ-functions of the partial step (third
-order), which reproduces the step's result at its end.
+path. Samples between steps come from the same quadrature with the φ-functions of the
+partial step (third order), which reproduces the step's result at its end.
 
 ``N`` is evaluated with :func:`amm.kernels.rhs`, the compiled right-hand side of the DOP853
-path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerations back.
+path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerations back. The
+full model with a free hub is flown in the shifted coordinates of :mod:`amm.shifted_hub`,
+where the stiff axial force no longer reaches the hub through the deflection-dependent mass
+coupling; there :func:`integrate`'s states (``y0``, the samples, the final state) are shifted
+ones, which :func:`amm.shifted_hub.to_model` maps back.
 """
 
 from __future__ import annotations
@@ -38,7 +41,17 @@ import numba as nb
 import numpy as np
 import scipy.linalg
 
-from ._codes import I_FREE, I_PROFILE, I_VARIANT, R_P0, R_P1, WORK_ROWS
+from ._codes import (
+    I_FREE,
+    I_N,
+    I_PROFILE,
+    I_VARIANT,
+    R_P0,
+    R_P1,
+    R_SCHUR0,
+    VARIANT_FULL,
+    WORK_ROWS,
+)
 from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "oscillator_coefficients"]
@@ -64,11 +77,14 @@ def _lean(signature):
 DAMP_ABOVE = 1.0
 """A damped mode's free oscillation is damped only in steps with ωh ≥ 1, where the step does not
 resolve it; below, it is integrated exactly."""
-AXIAL_STEP_LIMIT = 10.0 * np.pi
-"""The full model's steps are at most ω_a h = 10π (five periods of the lowest axial mode): beyond,
-the damping factor per step exp(−ζω_a h) is below 0.05 and the step would slave the axial field
-to the slow manifold of its quadrature, a truncated model (measured with the free part dropped
-altogether: a tip error floor of 1.2e-8 m on the τ0 = 300 N·m slew as h → 0)."""
+AXIAL_STEP_LIMIT = 40.0 * np.pi
+"""The full model's steps are at most ω_a h = 40π (twenty periods of the lowest axial mode,
+157 ms on the paper's beam), so that a run's step count is bounded up front and a run far
+beyond the step budget is refused before it starts. Accuracy does not need it: beyond ω_a h ≈ 30
+the damping factor exp(−ζω_a h) slaves the axial field to the slow manifold of the step's
+quadrature, whose tip error floor is 4.5e-10 m on the τ0 = 300 N·m slew (h → 0, all steps
+slaved) since the hub is shifted (1.2e-8 m before, when the limit was 10π). Measured cost: none
+on that slew; on the 50 N·m slew at rtol 1e-5, 299 steps against 185 without a limit."""
 AXIAL_DAMPING_RATIO = 0.1
 """Damping ratio ζ of the full model's axial modes in the steps that do not resolve them
 (docs/theory/exponential-integrator.md). Their free vibration, set off by a kink of the load
@@ -81,14 +97,13 @@ undamped 0.1–744, ζ = 0.01: 0.1–4.2 (both without :data:`AXIAL_STEP_LIMIT`)
 from 1e-6 to 1e-10: 0.0–5.5)."""
 PER_STEP_REFERENCE = 2.5 * np.pi
 """ω_a h_ref of the full model's error control (:attr:`ModalSplit.per_step`): the quantity held
-to the tolerance is the estimate times h/h_ref, h_ref = this / ω_a (9.8 ms on the paper's beam,
-a quarter of :data:`AXIAL_STEP_LIMIT`). Both estimates are O(h⁴), the local error of the
-accepted result O(h⁵); against it they read 7–11× too much at h < 8 ms, 1.3–1.9× above 16 ms,
-so held to the tolerance themselves they spent on the torque pulse the steps that the coast,
-whose errors add up in the tip, lacked. h_ref only sets what rtol means (any h_ref gives the
-same work-precision curve): with this one the tip error on the τ0 = 300 N·m slew is 0.6–1.9
-rtol × 1 m from rtol 1e-7 to 3e-10, with 1.2–1.35× fewer steps at equal tip error
-(docs/theory/exponential-integrator.md §Limits)."""
+to the tolerance is the estimate times h/h_ref, h_ref = this / ω_a (9.8 ms on the paper's beam).
+Both estimates are O(h⁴), the local error of the accepted result O(h⁵); before the hub was
+shifted (:mod:`amm.shifted_hub`) they read 7–11× too much at h < 8 ms, 1.3–1.9× above 16 ms,
+and this control took 1.2–1.35× fewer steps at equal tip error. Measured since: on the
+prescribed-hub spin-up (not shifted) it still reaches 1.3–1.5× less tip error for the same
+steps; on the shifted slews the two controls lie on one work-precision curve
+(docs/theory/exponential-integrator.md §The shifted hub)."""
 PER_STEP_FLOOR = 0.1
 """h/h_ref is taken no lower than this: the scaled estimate is never looser than the over-read
 measured at short steps (~10×). Without it a step collapsing at a singularity of the model
@@ -414,11 +429,58 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the variant's entry
     (:func:`amm.kernels.variant_entry`; ``kernel``, :func:`amm.kernels.rhs_address`, is kept
     for the callers), N = ΨᵀM0ẍ + μξ. Compiled on its own:
-    inlined, it doubled the integrator's compile time."""
+    inlined, it doubled the integrator's compile time.
+
+    With a free hub the integrator's coordinates are the shifted ones of
+    :mod:`amm.shifted_hub` (φ = θ − c/Js, q̃2 = q2 + c2 c/Js, c = q1ᵀRq̃2): the state is
+    mapped to the model's own before the kernel is called, and its accelerations back,
+    φ̈ = θ̈ − c̈/Js and q̃̈2 = q̈2 + c2 c̈/Js with c̈ = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̃̈2 (solved
+    for, q̃̈2 holding c̈ itself). R = ops[7], c2 = M2⁻¹V2 = vecs[0], Js = reals[R_SCHUR0].
+    """
     m = mu.size
     _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
+    shifted = ints[I_FREE] != 0 and ints[I_VARIANT] == VARIANT_FULL
+    n = ints[I_N]
+    p0, v0, q0, u0 = 2, 2 + n, 2 + 2 * n, 2 + 3 * n
+    js = reals[R_SCHUR0]
+    c = c_rate = 0.0
+    if shifted:
+        for i in range(n):
+            rq = ru = 0.0
+            for j in range(n):
+                rq += ops[7, i, j] * physical[0, q0 + j]
+                ru += ops[7, i, j] * physical[0, u0 + j]
+            c += physical[0, p0 + i] * rq
+            c_rate += physical[0, v0 + i] * rq + physical[0, p0 + i] * ru
+        c /= js
+        c_rate /= js
+        physical[0, 0] += c
+        physical[0, 1] += c_rate
+        for i in range(n):
+            physical[0, q0 + i] -= vecs[0, i] * c
+            physical[0, u0 + i] -= vecs[0, i] * c_rate
     call_rhs(variant_entry(ints[I_VARIANT]), t, physical, 0, derivative, 0, ints, reals, ops,
              vecs, work)
+    if shifted:
+        # c̈ (1 − q1ᵀRc2/Js) = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̈2, in the shifted q̃2, ũ2
+        free_part = coupling = 0.0
+        for i in range(n):
+            physical[0, q0 + i] += vecs[0, i] * c
+            physical[0, u0 + i] += vecs[0, i] * c_rate
+        for i in range(n):
+            rq = ru = ra = rc = 0.0
+            for j in range(n):
+                rq += ops[7, i, j] * physical[0, q0 + j]
+                ru += ops[7, i, j] * physical[0, u0 + j]
+                ra += ops[7, i, j] * derivative[0, u0 + j]
+                rc += ops[7, i, j] * vecs[0, j]
+            free_part += (derivative[0, v0 + i] * rq + 2.0 * physical[0, v0 + i] * ru
+                          + physical[0, p0 + i] * ra)
+            coupling += physical[0, p0 + i] * rc
+        c_accel = free_part / (js - coupling)
+        derivative[0, 1] -= c_accel
+        for i in range(n):
+            derivative[0, u0 + i] += vecs[0, i] * c_accel
     for i in range(m):
         accel[i] = derivative[0, velocities[i]]
     for i in range(m):

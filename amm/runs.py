@@ -123,21 +123,27 @@ def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mo
     """DOP853 (:mod:`amm.compiled`), or the exponential integrator when the prepared run
     carries a modal split (:mod:`amm.exponential`)."""
     integrator = compiled.integrate
+    to_model = None
     if prepared.split is not None:
-        from . import exponential
+        from . import exponential, shifted_hub
 
         split = prepared.split
 
         def integrator(y, t, b, samples, rtol, atol, allowance, tip, i2, bound, system, *rest):
             return exponential.integrate(y, t, b, samples, rtol, atol, allowance, tip, i2,
                                          bound, system, split, *rest)
+        if shifted_hub.is_shifted(system):
+            # the run's states stay shifted from chunk to chunk; its samples are mapped back
+            def to_model(states):
+                return shifted_hub.to_model(states, system)
     with _interrupts_between_chunks() as deliver_signals:
         return _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed,
-                       max_steps, deliver_signals, progress, integrator)
+                       max_steps, deliver_signals, progress, integrator, to_model)
 
 
 def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, max_steps,
-            deliver_signals, progress=None, integrator=compiled.integrate):
+            deliver_signals, progress=None, integrator=compiled.integrate, to_model=None):
+    # from rest: zero in the model's coordinates and in shifted ones alike
     y = np.zeros(prepared.n_state)
     rows = []
     stop_time = None
@@ -185,6 +191,8 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
                 stop_time = t_stop
             break
     y_out = np.vstack(rows) if rows else np.zeros((0, prepared.n_state))
+    if to_model is not None and len(y_out):
+        y_out = to_model(y_out)
     reason = _reason(status, t_stop, bound, max_steps)
     if _STATUS[status] == "failed":
         reason += _beyond_theory(y_out, prepared, bound)

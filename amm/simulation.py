@@ -174,7 +174,8 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
         from .exponential import AXIAL_STEP_LIMIT, rest_split
 
         # no stability cap: the oscillators of the rest problem are integrated exactly (the
-        # full model's axial modes damped where a step does not resolve them)
+        # full model's axial modes damped where a step does not resolve them, its free hub
+        # flown in the shifted coordinates of amm.shifted_hub)
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
         cap = np.inf
         if axial == "dynamic":
@@ -351,7 +352,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     # (bounded: a t_end near the float range over a small cap overflows to inf)
     estimate = int(min(np.ceil(t_end / prepared.max_step_s), 1e18))
     if fixed_step_s is None and estimate > max_steps:
-        reason = ("five periods of the lowest axial mode" if prepared.split is not None
+        reason = ("twenty periods of the lowest axial mode" if prepared.split is not None
                   else "the fastest mode's stability")
         raise StepBudgetError(estimate, int(max_steps), t_end, prepared.max_step_s, reason)
     t_out = np.linspace(0.0, t_end, int(samples))

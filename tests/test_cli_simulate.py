@@ -121,7 +121,7 @@ def test_huge_run_is_refused_up_front_naming_t_end(capsys):
 
 
 def test_t_end_near_the_float_range_is_refused_not_crashed(capsys):
-    # 1e308 s over the full model's 0.039 s step limit overflows to inf steps: still refused
+    # 1e308 s over the full model's 0.157 s step limit overflows to inf steps: still refused
     # with the one-line message, not a numerical failure
     assert main(["simulate", "torque", "--model", "foam", "--full", "--t-end", "1e308",
                  "--json"]) == 2

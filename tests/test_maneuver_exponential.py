@@ -147,9 +147,9 @@ def test_angle_multiples_match_the_direct_functions():
 
 
 def test_axial_damping_removes_the_aliasing(monkeypatch):
-    # undamped, the full model's free axial vibration is aliased by steps with ω_a h > 1
-    # (measured at rtol 1e-9: tip error 7.4e-7 m, against 2.8e-9 m damped), which neither
-    # error estimate sees
+    # undamped, the full model's free axial vibration is aliased by steps with ω_a h > 1,
+    # which neither error estimate sees (measured at rtol 1e-9: 8.1e-10 m against 1.3e-10 m
+    # damped; 7.4e-7 against 2.8e-9 before the hub was shifted, amm.shifted_hub)
     reference = simulate(SAT, SLEW, "foam", 40.0, full=True, samples=401, rtol=1e-11,
                          atol=1e-13, method="compiled")
     errors = {}
@@ -159,8 +159,8 @@ def test_axial_damping_removes_the_aliasing(monkeypatch):
                               atol=1e-11, method="exponential")
         errors[ratio] = _tip_error(reference, trajectory)
     damped, undamped = errors.values()
-    assert damped < 1e-8
-    assert undamped > 1e-7
+    assert damped < 4e-10
+    assert undamped > 3 * damped
 
 
 @pytest.mark.slow
