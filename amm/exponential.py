@@ -435,7 +435,8 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     :mod:`amm.shifted_hub` (φ = θ − c/Js, q̃2 = q2 + c2 c/Js, c = q1ᵀRq̃2): the state is
     mapped to the model's own before the kernel is called, and its accelerations back,
     φ̈ = θ̈ − c̈/Js and q̃̈2 = q̈2 + c2 c̈/Js with c̈ = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̃̈2 (solved
-    for, q̃̈2 holding c̈ itself). R = ops[7], c2 = M2⁻¹V2 = vecs[0], Js = reals[R_SCHUR0].
+    for, q̃̈2 holding c̈ itself). R = ops[7], c2 = M2⁻¹V2 = vecs[0], Rc2 = vecs[4],
+    Js = reals[R_SCHUR0].
     """
     m = mu.size
     _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
@@ -445,11 +446,14 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     js = reals[R_SCHUR0]
     c = c_rate = 0.0
     if shifted:
+        # Rq̃2 and Rũ2 kept in rows 11 and 12 of the scratch, which the full variant leaves
         for i in range(n):
             rq = ru = 0.0
             for j in range(n):
                 rq += ops[7, i, j] * physical[0, q0 + j]
                 ru += ops[7, i, j] * physical[0, u0 + j]
+            work[11, i] = rq
+            work[12, i] = ru
             c += physical[0, p0 + i] * rq
             c_rate += physical[0, v0 + i] * rq + physical[0, p0 + i] * ru
         c /= js
@@ -462,21 +466,16 @@ def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi
     call_rhs(variant_entry(ints[I_VARIANT]), t, physical, 0, derivative, 0, ints, reals, ops,
              vecs, work)
     if shifted:
-        # c̈ (1 − q1ᵀRc2/Js) = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̈2, in the shifted q̃2, ũ2
+        # c̈ (Js − q1ᵀRc2)/Js = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̈2 (vecs[4] = Rc2)
         free_part = coupling = 0.0
         for i in range(n):
-            physical[0, q0 + i] += vecs[0, i] * c
-            physical[0, u0 + i] += vecs[0, i] * c_rate
-        for i in range(n):
-            rq = ru = ra = rc = 0.0
+            ra = 0.0
             for j in range(n):
-                rq += ops[7, i, j] * physical[0, q0 + j]
-                ru += ops[7, i, j] * physical[0, u0 + j]
                 ra += ops[7, i, j] * derivative[0, u0 + j]
-                rc += ops[7, i, j] * vecs[0, j]
-            free_part += (derivative[0, v0 + i] * rq + 2.0 * physical[0, v0 + i] * ru
+            free_part += (derivative[0, v0 + i] * work[11, i]
+                          + 2.0 * physical[0, v0 + i] * work[12, i]
                           + physical[0, p0 + i] * ra)
-            coupling += physical[0, p0 + i] * rc
+            coupling += physical[0, p0 + i] * vecs[4, i]
         c_accel = free_part / (js - coupling)
         derivative[0, 1] -= c_accel
         for i in range(n):

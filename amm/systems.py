@@ -146,7 +146,8 @@ def compiled_system(matrices: ModalMatrices, variant: int, free: bool, foam: flo
         m1_inv = np.linalg.inv(m.M1)
         ops = [g, m.M1, m1_inv @ m.R, m1_inv @ m.K1, m2_inv @ g, m2_inv @ m.K2,
                m2_inv @ m.R.T, m.R, m.R.T]
-        vecs = [c2, m1_inv @ m.V1, m.V1, m.V2]
+        # Rc2: the exponential method's shifted hub (amm.shifted_hub)
+        vecs = [c2, m1_inv @ m.V1, m.V1, m.V2, m.R @ c2]
     elif variant == kernels.VARIANT_QUASI_STATIC:
         lam, phi = axial_modes(m)
         ops = [g, m2_inv @ g, m2_inv @ m.K2, m2_inv @ m.R.T, m.R.T, m.M1, phi]
