@@ -16,10 +16,12 @@ from compare.studies.integrators import Family, StiffRun, fly_families, target_r
 __all__ = ["FAMILIES", "stiff_markdown"]
 
 
-# every family compared at equal tip error on the same ladder, half-decades included: the
+# every family compared at equal tip error on the same ladder, three rungs a decade: the
 # cheapest run meeting a level should not depend on which family's ladder happens to have a
-# rung just under it
-_LADDER = (1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 1e-10)
+# rung just under it (with half-decades the full model's nearest rungs above 1e-8 m read
+# 1.7e-8 and 2.2e-9 m, a factor of 1.6 in steps between them)
+_LADDER = (1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9,
+           1e-10)
 
 FAMILIES = (
     Family("DOP853, simplified n = 5", 5, False, "compiled", _LADDER),
