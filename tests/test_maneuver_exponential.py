@@ -183,8 +183,9 @@ def test_full_model_coast_against_a_fine_dop853(monkeypatch):
 def test_energy_and_momentum_kept_while_coasting(full):
     # τ = 0 after T: T + U and ∂T/∂θ̇ are invariants of the equations, and the oscillators of
     # the rest problem are propagated exactly, so the drift is far below the tolerance even at
-    # rtol 1e-7 (measured at rtol 1e-7 … 1e-10: energy 2e-14 simplified, 1e-11–3e-11 full;
-    # momentum 1.6e-12 simplified, 1e-9–3.5e-9 full). A wrong hub or Coriolis term in N shows
+    # rtol 1e-7 (measured at rtol 1e-7 … 1e-10: energy 1e-14–4e-12 simplified, 2e-15–3e-13
+    # full, 4e-13–4e-11 before the hub was shifted; momentum 8e-13–3e-10 simplified,
+    # 8e-14–2e-11 full, 8e-12–5e-10 before). A wrong hub or Coriolis term in N shows
     # as drift of order 1e-3.
     for rtol in (1e-7, 1e-10):
         summary = simulate(SAT, SLEW, "foam", 25.0, full=full, rtol=rtol, atol=rtol * 1e-2,
