@@ -36,8 +36,16 @@ _STATUS = {compiled.STATUS_OK: "ok", compiled.STATUS_BOUND: "diverged",
            STATUS_BUDGET: "failed"}
 
 
+_SHORTEST_TAIL = 1e-9
+"""A run ending less than 1e-9·max(1, t_f) s after the maneuver's end is flown as one
+segment: a tail that short is below what the integrators can step (their floor is
+1e-14·max(1, t), the exponential method starting at 1e-3 of the segment; measured with
+t_f = 1 s: a 1e-12 s tail failed as "step size collapsed"), and the kink inside the last
+step is 1e-9 of it."""
+
+
 def _segments(maneuver: Maneuver, t_end: float) -> list[tuple[float, float]]:
-    if maneuver.end_s < t_end:
+    if maneuver.end_s + _SHORTEST_TAIL * max(1.0, maneuver.end_s) < t_end:
         return [(0.0, maneuver.end_s), (maneuver.end_s, t_end)]
     return [(0.0, t_end)]
 

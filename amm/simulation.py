@@ -51,7 +51,7 @@ from .systems import ResidualBasis, axial_modes, compiled_system, residual_syste
 from .trajectory import Trajectory, elastic_energy, invariants
 
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
-           "DEFAULT_MAX_STEPS", "StepBudgetError",
+           "DEFAULT_MAX_STEPS", "MIN_T_END_S", "StepBudgetError",
            "DIVERGENCE_MULTIPLE",
            "AXIAL_TREATMENTS", "COORDINATES", "METHODS"]
 
@@ -74,6 +74,13 @@ the cap the error control thrashes at the stability limit (measured on the τ0 =
 tip difference to a 1e-13 reference 1.8e-12 m either way)."""
 
 DEFAULT_SAMPLES = 1001
+MIN_T_END_S = 1e-9
+"""Shortest run (s) :func:`simulate` takes. Both adaptive integrators stop as "step size
+collapsed" once a step falls below 1e-14·max(1, t) s; the exponential method starts at
+1e-3·t_end, so it fails below t_end = 1e-11 s (measured: 1e-11 s runs, 3e-12 s fails; DOP853
+runs down to 1e-14 s). 1e-9 s keeps a factor 100 from that floor and is still far below any
+period of the model (the paper's beam: the highest axial mode at n = 200 is ~3e5 rad/s, a
+2e-5 s period)."""
 DEFAULT_MAX_STEPS = 2_000_000
 """Step budget of one run: ~10 s of the full model at n = 5 (60 600 steps per 40 s of
 flight), minutes at n = 40. A run whose estimate exceeds it is refused up front
@@ -237,8 +244,9 @@ def _check(maneuver: object, model: object, t_end_s: object, modes: object, full
         raise ValueError(f"maneuver must be a SpinUp or a TorqueSlew, got {maneuver!r}")
     check_choice(model, "model", ("foam", "tlam"))
     t_end = check_finite(t_end_s, "t_end_s")
-    if not t_end > 0:
-        raise ValueError(f"t_end_s must be > 0, got {t_end_s!r}")
+    if not t_end >= MIN_T_END_S:  # below it the step floor stops the run as "collapsed"
+        raise ValueError(f"t_end_s must be >= {MIN_T_END_S:g} s (the integrators' step floor "
+                         f"is 1e-14·max(1, t) s), got {t_end_s!r}")
     check_modes(modes)
     check_flag(full, "full")
     check_choice(axial, "axial", AXIAL_TREATMENTS)
@@ -271,7 +279,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     model : {"foam", "tlam"}
         FOAM keeps the foreshortening (centrifugal stiffening); TLAM drops it.
     t_end_s : float
-        End time (s), > 0.
+        End time (s), >= :data:`MIN_T_END_S` (1e-9 s).
     modes : int
         Assumed modes per field, >= 1.
     full : bool

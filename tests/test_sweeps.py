@@ -54,7 +54,7 @@ def test_range_and_list_values():
     ("modes=0,5", "torque", "modes: values must be in \\[1, 200\\], got 0"),
     ("modes=300", "frequencies", "in \\[1, 200\\]"),
     ("elements=20000", "frequencies", "in \\[1, 12000\\]"),
-    ("t_end=-1", "torque", "t_end: values must be > 0"),
+    ("t_end=-1", "torque", "t_end: values must be >= 1e-09 s"),
     ("period=0", "torque", "period: values must be > 0"),
     ("tf=0:1:2", "slew", "tf: values must be > 0"),
 ])

@@ -25,6 +25,12 @@ MIN_SAMPLES = 400  # trajectories are written at no fewer dense-output samples
 
 def _simulate(args: argparse.Namespace) -> str:
     from compare.output.progress import compile_notice
+    from compare.scenes.case import MIN_T_END_S
+
+    if args.t_end is not None and not args.t_end >= MIN_T_END_S:  # before any compile
+        raise UsageError(f"flexsat: error: --t-end must be >= {MIN_T_END_S:g} s (the "
+                         "integrators' step floor is 1e-14·max(1, t) s), got "
+                         f"{args.t_end!r}")
 
     with compile_notice("the maneuver kernels and DOP853"):  # at import, on a cold cache
         from amm.simulation import DEFAULT_MAX_STEPS, StepBudgetError
@@ -192,7 +198,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             q.add_argument("--tau0", type=real, default=300.0, help="peak torque (N m)")
             q.add_argument("--period", type=real, default=15.0, help="torque period T (s)")
         q.add_argument("--t-end", type=real, dest="t_end",
-                       help="end time (s); default 60 (slew) or 40 (torque)")
+                       help="end time (s, >= 1e-9); default 60 (slew) or 40 (torque)")
         q.add_argument("--modes", type=integer, metavar="N",
                        help="assumed modes (default: the fewest meeting --atol-tip)")
         q.add_argument("--atol-tip", type=real, dest="atol_tip", metavar="M",

@@ -143,11 +143,12 @@ def _state_space(table: dict, where: str, scene: Scene, name: str, rtol: float,
 
 def _end(table: dict, where: str, maneuver_s: float) -> float:
     """``t_end_s``, by default three maneuver durations (the paper: 20 s spin-up, 60 s run)."""
+    from compare.scenes.case import MIN_T_END_S
     from compare.scenes.parse import number
 
     if "t_end_s" not in table:
         return 3.0 * maneuver_s
-    return number(table, "t_end_s", where, low=0.0, strict=True)
+    return number(table, "t_end_s", where, low=MIN_T_END_S)
 
 
 def _one_of(table: dict, where: str, rad_key: str, rpm_key: str, required: bool) -> float | None:

@@ -13,7 +13,7 @@ from compare.scenes.beam_scene import Scene
 
 __all__ = ["Accuracy", "DEFAULT_RTOL", "DEFAULT_ATOL_TIP_M", "Frequencies", "Campbell",
            "CriticalSpeed", "SpinUpRun", "TorqueSlewRun", "Analysis", "Case", "ANALYSIS_KINDS",
-           "HUB_ROTATIONS"]
+           "HUB_ROTATIONS", "MIN_T_END_S"]
 
 DEFAULT_RTOL = 1e-6
 """Relative tolerance of frequencies and critical speeds when ``[accuracy]`` gives none: the
@@ -21,6 +21,12 @@ finite-element route's historical mesh rule, far below what any test rig measure
 
 DEFAULT_ATOL_TIP_M = 1e-6
 """Absolute tolerance of tip deflections (m): a micrometre, 1e-7 of the paper's 10 m beam."""
+
+MIN_T_END_S = 1e-9
+"""Shortest maneuver run (s) a command, scene or sweep takes: ``amm.simulation.MIN_T_END_S``,
+repeated here so that a refusal costs no numba import (a test checks the two agree). Below
+it the integrators' step floor (1e-14·max(1, t) s) ends the run as "step size collapsed"
+(docs/guide/maneuvers.md)."""
 
 ANALYSIS_KINDS = ("frequencies", "campbell", "critical-speed", "spin-up", "torque-slew",
                   "state-space")

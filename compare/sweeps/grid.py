@@ -11,6 +11,8 @@ import itertools
 import math
 from dataclasses import dataclass
 
+from compare.scenes.case import MIN_T_END_S
+
 __all__ = ["PARAMETERS", "KINDS", "Parameter", "parse_parameter", "grid", "case_defaults",
            "MAX_CASES"]
 
@@ -32,7 +34,8 @@ INTEGER_PARAMETERS: tuple[str, ...] = ("modes", "elements")
 _CASE_RANGES: dict[str, tuple[float, float, str]] = {
     "modes": (1, 200, "in [1, 200]"),             # as flexsat simulate/frequencies --modes
     "elements": (1, 12000, "in [1, 12000]"),      # fem_beam.operators.MAX_ELEMENTS
-    "t_end": (0.0, math.inf, "> 0"), "period": (0.0, math.inf, "> 0"),
+    "t_end": (MIN_T_END_S, math.inf, f">= {MIN_T_END_S:g} s"),  # the integrators' floor
+    "period": (0.0, math.inf, "> 0"),
     "tf": (0.0, math.inf, "> 0"),
 }
 """Case settings refused at parse time, as the single commands refuse them (a structure field
