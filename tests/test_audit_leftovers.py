@@ -4,6 +4,9 @@ matplotlib's cache warning, and a sweep too large to finish. Each test failed be
 
 from __future__ import annotations
 
+import os
+import subprocess
+
 import pytest
 
 from compare.cli import main
@@ -93,3 +96,62 @@ peak_torque_n_m = 300.0
 period_s = 15.0
 t_end_s = {t_end}
 """
+
+
+# ---------------------------------------------------------------- outputs checked up front
+
+
+def _no_bench(monkeypatch):
+    import compare.bench.maneuvers
+    import compare.bench.sweeps
+
+    def ran():
+        raise AssertionError("the benchmark ran before its --out was checked")
+
+    for module in (compare.bench.maneuvers, compare.bench.sweeps):
+        monkeypatch.setattr(module, "bench_markdown", ran)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize("suite", ["maneuvers", "sweep"])
+def test_bench_refuses_a_device_that_takes_no_write_before_running(capsys, monkeypatch,
+                                                                    suite):
+    # was exit 1 "No space left on device" after the whole ~80 s run
+    _no_bench(monkeypatch)
+    _refused(capsys, ["bench", suite, "--out", "/dev/full"],
+             "--out '/dev/full' cannot be written: No space left on device")
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_every_file_option_refuses_dev_full_before_computing(tmp_path, capsys):
+    _refused(capsys, ["simulate", "slew", "--model", "foam", "--t-end", "1", "--modes", "1",
+                      "--csv", "/dev/full"], "--csv '/dev/full' cannot be written")
+
+
+def test_a_zero_byte_probe_writes_nothing_to_a_device_or_a_reader(tmp_path):
+    from compare.output.files import check_destinations
+
+    fifo = tmp_path / "fifo"
+    os.mkfifo(fifo)
+    check_destinations({"--out": str(fifo)})  # no reader yet: left alone, does not block
+    reader = os.open(fifo, os.O_RDONLY | os.O_NONBLOCK)
+    try:
+        check_destinations({"--out": str(fifo)})
+        assert os.read(reader, 1) == b""  # the probe's writer is gone, and wrote nothing
+    finally:
+        os.close(reader)
+    check_destinations({"--out": os.devnull})
+
+
+def test_bench_refuses_an_immutable_file_before_running(tmp_path, capsys, monkeypatch):
+    target = tmp_path / "bench.md"
+    target.write_text("the user's table\n")
+    if subprocess.run(["chattr", "+i", str(target)], capture_output=True).returncode != 0:
+        pytest.skip("needs chattr +i (root, a file system with attributes)")
+    try:
+        _no_bench(monkeypatch)
+        _refused(capsys, ["bench", "maneuvers", "--out", str(target)],
+                 f"--out {str(target)!r} is not writable")
+        assert target.read_text() == "the user's table\n"
+    finally:
+        subprocess.run(["chattr", "-i", str(target)], capture_output=True)

@@ -214,10 +214,15 @@ def test_a_character_device_is_written_not_replaced():
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
 def test_dev_full_stays_a_device_and_the_error_names_it(capsys):
+    # refused up front (a zero-byte write fails there), not after the computation
     assert main(["campbell", "--omega-max", "20", "--points", "11", "--elements", "20",
-                 "--csv", "/dev/full"]) == 1
+                 "--csv", "/dev/full"]) == 2
     err = capsys.readouterr().err
-    assert "cannot write /dev/full" in err and err.count("\n") == 1
+    assert "--csv '/dev/full' cannot be written" in err and err.count("\n") == 1
+    assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
+    with pytest.raises(OSError) as info:  # and a write that fails later names it too
+        write_csv("/dev/full", ["a"], [[1.0]])
+    assert info.value.filename == "/dev/full"
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
 
 

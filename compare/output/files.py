@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import csv
+import errno
 import hashlib
 import json
 import math
@@ -126,6 +127,26 @@ def _written_directly(path: str | os.PathLike) -> bool:
                                or os.path.realpath(text).startswith("/proc/"))
 
 
+def _probe_device(flag: str, path: str) -> None:
+    """Write zero bytes to a device or FIFO: a device that refuses every write (``/dev/full``:
+    "No space left on device") is refused now rather than after the work, and nothing reaches
+    a device that takes writes. A FIFO with no reader yet is left alone (it may get one)."""
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK | os.O_NOCTTY)
+    except OSError as exc:
+        if exc.errno == errno.ENXIO:  # a FIFO nobody reads yet: opening it later blocks
+            return
+        raise UsageError(f"{flag} {path!r} cannot be opened: {exc.strerror or exc}") from None
+    try:
+        os.write(fd, b"")
+    except BlockingIOError:
+        pass
+    except OSError as exc:
+        raise UsageError(f"{flag} {path!r} cannot be written: {exc.strerror or exc}") from None
+    finally:
+        os.close(fd)
+
+
 def check_destinations(destinations: Mapping[str, str | os.PathLike | None]) -> None:
     """Refuse, before anything is computed or written, any destination that cannot be written.
 
@@ -138,7 +159,8 @@ def check_destinations(destinations: Mapping[str, str | os.PathLike | None]) -> 
     ------
     UsageError
         Naming the option: a missing output folder, a folder or non-regular file as target,
-        a folder that is not writable, or two options naming the same file.
+        a folder or file that is not writable, a device that refuses a (zero-byte) write
+        (``/dev/full``), or two options naming the same file.
     """
     seen: dict[str, str] = {}
     for flag, path in destinations.items():
@@ -161,7 +183,12 @@ def check_destinations(destinations: Mapping[str, str | os.PathLike | None]) -> 
         if kind == "direct":
             if not os.access(real, os.W_OK):
                 raise UsageError(f"{flag} {str(path)!r} is not writable")
+            _probe_device(flag, real)
             continue
+        if kind == "file" and not os.access(real, os.W_OK):
+            # root passes every permission check: this is an immutable file (chattr +i) or a
+            # read-only file system, where the rename onto it fails after the work
+            raise UsageError(f"{flag} {str(path)!r} is not writable")
         parent = os.path.dirname(real) or "."
         if not os.path.isdir(parent):
             if os.path.islink(path):  # the user's folder exists: the link's target's does not
