@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import subprocess
+import sys
 
 import pytest
 
@@ -155,3 +156,62 @@ def test_bench_refuses_an_immutable_file_before_running(tmp_path, capsys, monkey
         assert target.read_text() == "the user's table\n"
     finally:
         subprocess.run(["chattr", "-i", str(target)], capture_output=True)
+
+
+# ---------------------------------------------------------------- stdout that cannot be written
+
+_MAIN = "import sys; from compare.cli import main; sys.exit(main(sys.argv[1:]))"
+_SIMULATE = ["simulate", "slew", "--model", "foam", "--t-end", "1", "--modes", "1",
+             "--samples", "400"]
+_FREQUENCIES = ["frequencies", "--method", "amm", "--model", "foam", "--count", "1",
+                "--modes", "2"]
+
+
+def _flexsat(argv, cwd, stdout, **options):
+    return subprocess.run([sys.executable, "-c", _MAIN, *argv], cwd=cwd, stdout=stdout,
+                          stderr=subprocess.PIPE, text=True, timeout=60, **options)
+
+
+def _one_stdout_line(done):
+    assert done.returncode == 1, done.stderr
+    assert done.stderr.count("\n") == 1, done.stderr
+    assert "Traceback" not in done.stderr and "Exception ignored" not in done.stderr
+    assert "cannot write to stdout" in done.stderr, done.stderr
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+def test_a_full_stdout_is_one_line_and_the_csv_is_whole(tmp_path):
+    # was exit 1 "cannot write output", which reads as if the CSV had failed
+    with open("/dev/full", "w") as full:
+        done = _flexsat([*_SIMULATE, "--csv", "t.csv"], tmp_path, full)
+    _one_stdout_line(done)
+    assert "No space left on device" in done.stderr
+    rows = (tmp_path / "t.csv").read_text().splitlines()
+    assert len(rows) == 401 and rows[-1].split(",")[0] == "1.0"  # every sample, to t_end
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]  # no temporary left
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
+@pytest.mark.parametrize("argv", [["--help"], ["--version"], ["simulate", "--help"]])
+def test_help_and_version_to_a_full_stdout_fail(tmp_path, argv):
+    # argparse dropped the failed write of --help: exit 0 with nothing shown
+    with open("/dev/full", "w") as full:
+        _one_stdout_line(_flexsat(argv, tmp_path, full))
+
+
+def test_a_closed_stdout_is_one_line_not_a_silent_success(tmp_path):
+    # was exit 0 with the answer lost
+    _one_stdout_line(_flexsat(_FREQUENCIES, tmp_path, None,
+                              preexec_fn=lambda: os.close(1)))
+
+
+def test_a_reader_that_left_ends_quietly_as_a_sigpipe(tmp_path):
+    """`flexsat ... | head -1` with the reader gone before the output: no message, no
+    "Exception ignored" from the interpreter's exit, the status of a tool killed by SIGPIPE."""
+    read, write = os.pipe()
+    os.close(read)
+    try:
+        done = _flexsat(_FREQUENCIES, tmp_path, write)
+    finally:
+        os.close(write)
+    assert done.returncode == 141 and done.stderr == "", done.stderr

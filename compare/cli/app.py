@@ -2,8 +2,9 @@
 
 Exit codes (``docs/guide/files-and-errors.md``): 0 done; 2 a refused request (bad option,
 scene key or destination: one line naming it, nothing written); 1 a valid request that could
-not be answered honestly (numerical failure, write error: one line); 130 interrupted (Ctrl-C)
-and 143 terminated (SIGTERM), after removing temporary files. No exit prints a traceback,
+not be answered honestly (numerical failure, write error, a stdout that cannot take the
+output: one line); 130 interrupted (Ctrl-C), 141 stdout's reader exited (``| head``, no
+message) and 143 terminated (SIGTERM), after removing temporary files. No exit prints a traceback,
 unless ``FLEXSAT_DEBUG=1`` asks for one.
 """
 
@@ -31,9 +32,10 @@ from compare.cli.common import (
 from compare.held_signals import raise_if_terminated
 from compare.selection.records import EXIT_NOT_MET, SelectionError
 
-__all__ = ["main", "build_parser", "EXIT_TERMINATED"]
+__all__ = ["main", "build_parser", "EXIT_TERMINATED", "EXIT_READER_GONE"]
 
 EXIT_TERMINATED = 128 + signal.SIGTERM
+EXIT_READER_GONE = 128 + signal.SIGPIPE  # stdout's reader exited, as `yes | head -1` reports
 
 
 class _Terminated(BaseException):
@@ -140,15 +142,76 @@ def _printable_stdout() -> Iterator[None]:
             stream.reconfigure(errors=errors)
 
 
+class _StdoutFailed(Exception):
+    """stdout could not take the command's output (full, closed, an I/O error)."""
+
+
+class _ReaderGone(Exception):
+    """stdout is a pipe whose reader has exited (``| head -1``)."""
+
+
+def _write_stdout(text: str | None) -> None:
+    """Write ``text`` and a newline to stdout and flush it now, so that a stdout that cannot
+    take it is found here, not by the interpreter's exit (a traceback-like "Exception
+    ignored" and exit 120)."""
+    stream = sys.stdout
+    if stream is None:  # started with fd 1 closed (`>&-`)
+        raise _StdoutFailed("it is closed")
+    try:
+        if text is not None:
+            stream.write(text + "\n")
+        stream.flush()
+    except ValueError:  # a closed file object
+        raise _StdoutFailed("it is closed") from None
+    except OSError as exc:
+        raise _stdout_error(exc) from None
+
+
+def _stdout_error(exc: OSError) -> Exception:
+    if isinstance(exc, BrokenPipeError):
+        return _ReaderGone()
+    return _StdoutFailed(exc.strerror or str(exc))
+
+
+def _silence_stdout() -> None:
+    """Point the process's stdout at /dev/null, so that what is still buffered for it is not
+    tried again at exit; only the real stdout (a test's captured stream is left alone)."""
+    stream = sys.stdout
+    if stream is None or stream is not sys.__stdout__:
+        return
+    with contextlib.suppress(AttributeError, ValueError, OSError):
+        fd = stream.fileno()
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, fd)
+        os.close(devnull)
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``flexsat``; returns the exit code (0, 1, 2, 130 or 143)."""
+    """Run ``flexsat``; returns the exit code (0, 1, 2, 130, 141 or 143)."""
     debug = os.environ.get("FLEXSAT_DEBUG") == "1"
     try:
         with _sigterm_cleans_up(), np.errstate(all="ignore"), _printable_stdout():
-            args = build_parser().parse_args(argv)
+            try:
+                args = build_parser().parse_args(argv)
+            except SystemExit as exc:
+                if exc.code in (0, None) and sys.stdout is not None:
+                    _write_stdout(None)  # --help, --version: their text must reach stdout
+                raise
+            except OSError as exc:  # parsing opens no file: --help or --version's stdout
+                raise _stdout_error(exc) from None
             output = args.run(args)
             raise_if_terminated()  # a SIGTERM whose exception a finalizer swallowed
-            print(output)
+            _write_stdout(str(output))
+    except _ReaderGone:
+        # the reader went away (e.g. `| head`): stop quietly with the status a Unix tool
+        # killed by SIGPIPE has (files the command wrote are complete)
+        _silence_stdout()
+        return EXIT_READER_GONE
+    except _StdoutFailed as exc:
+        _silence_stdout()
+        print(f"flexsat: error: cannot write to stdout: {exc} (files the command wrote are "
+              "complete)", file=sys.stderr)
+        return EXIT_FAILURE
     except UsageError as exc:
         print(_one_line(exc), file=sys.stderr)
         return EXIT_USAGE
@@ -161,10 +224,6 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _Terminated:
         print("flexsat: terminated", file=sys.stderr)
         return EXIT_TERMINATED
-    except BrokenPipeError:
-        # the reader went away (e.g. `| head`): stop quietly, like other Unix tools
-        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - closing is left to exit
-        return 0
     except RunFailure as exc:  # a failed maneuver run: its message says what and where
         print(_one_line(exc), file=sys.stderr)
         return EXIT_FAILURE

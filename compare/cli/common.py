@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import math
 import re
+import sys
 
 from compare.errors import NumericalFailure, UsageError
 
@@ -44,6 +45,12 @@ class Parser(argparse.ArgumentParser):
 
     def error(self, message: str) -> None:
         raise UsageError(f"{self.prog}: error: {message}")
+
+    def _print_message(self, message: str, file=None) -> None:
+        # argparse drops a failed write of --help (stdout full, closed): raised here, so
+        # that `flexsat --help > /dev/full` fails as every command's output does
+        if message:
+            (file or sys.stderr).write(message)
 
 
 def real(text: str) -> float:
