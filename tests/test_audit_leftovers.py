@@ -215,3 +215,46 @@ def test_a_reader_that_left_ends_quietly_as_a_sigpipe(tmp_path):
     finally:
         os.close(write)
     assert done.returncode == 141 and done.stderr == "", done.stderr
+
+
+# ---------------------------------------------------------------- matplotlib's cache warning
+
+_CAMPBELL_PLOT = ["campbell", "--method", "amm", "--count", "1", "--modes", "2", "--speeds",
+                  "0:1:2", "--plot", "c.png"]
+
+
+def test_a_plot_with_an_unwritable_home_prints_no_matplotlib_warning(tmp_path):
+    # was two lines on stderr: "mkdir -p failed for path ..." and "Matplotlib created a
+    # temporary cache directory ..."; a home that is a file is unwritable even for root
+    home = tmp_path / "home"
+    home.write_text("not a folder\n")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
+    done = _flexsat(_CAMPBELL_PLOT, tmp_path, subprocess.PIPE, env={**env, "HOME": str(home)})
+    assert done.returncode == 0, done.stderr
+    assert "atplotlib" not in done.stderr and "mkdir" not in done.stderr, done.stderr
+    assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_the_filter_is_scoped_and_drops_only_the_folder_warning(tmp_path, capsys,
+                                                                monkeypatch):
+    import logging
+
+    from compare.output.matplotlib_cache import quiet_cache_warning
+
+    logger = logging.getLogger("matplotlib")
+    before = list(logger.filters)
+    monkeypatch.chdir(tmp_path)
+    assert main(_CAMPBELL_PLOT) == 0
+    assert logger.filters == before  # nothing stays after the command
+
+    def record(func):
+        return logging.LogRecord("matplotlib", logging.WARNING, "x.py", 1, "m", (), None, func)
+
+    with quiet_cache_warning():
+        (drop,) = [f for f in logger.filters if f not in before]
+        assert not drop.filter(record("_get_config_or_cache_dir"))
+        assert drop.filter(record("other"))  # any other matplotlib warning is kept
+    monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path))
+    with quiet_cache_warning():  # the user's own MPLCONFIGDIR: its warning is theirs
+        assert logger.filters == before

@@ -30,6 +30,7 @@ from compare.cli.common import (
     UsageError,
 )
 from compare.held_signals import raise_if_terminated
+from compare.output.matplotlib_cache import quiet_cache_warning
 from compare.selection.records import EXIT_NOT_MET, SelectionError
 
 __all__ = ["main", "build_parser", "EXIT_TERMINATED", "EXIT_READER_GONE"]
@@ -190,7 +191,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run ``flexsat``; returns the exit code (0, 1, 2, 130, 141 or 143)."""
     debug = os.environ.get("FLEXSAT_DEBUG") == "1"
     try:
-        with _sigterm_cleans_up(), np.errstate(all="ignore"), _printable_stdout():
+        with (_sigterm_cleans_up(), np.errstate(all="ignore"), _printable_stdout(),
+              quiet_cache_warning()):
             try:
                 args = build_parser().parse_args(argv)
             except SystemExit as exc:
