@@ -258,3 +258,56 @@ def test_the_filter_is_scoped_and_drops_only_the_folder_warning(tmp_path, capsys
     monkeypatch.setenv("MPLCONFIGDIR", str(tmp_path))
     with quiet_cache_warning():  # the user's own MPLCONFIGDIR: its warning is theirs
         assert logger.filters == before
+
+
+# ---------------------------------------------------------------- the size of a sweep
+
+
+_REACHED = "reached the sweep runner"
+
+
+def _no_sweep(monkeypatch):
+    """Stop a sweep where it would start running its cases (one line, exit 2)."""
+    import compare.sweeps.runner
+    from compare.errors import UsageError
+
+    def ran(*args, **kwargs):
+        raise UsageError(_REACHED)
+
+    monkeypatch.setattr(compare.sweeps.runner, "run_sweep", ran)
+
+
+@pytest.mark.parametrize(("params", "count"), [
+    (["omega=0:5:100000"], 100000),                      # was accepted: > 10 min of cases
+    (["omega=0:5:200", "modes=1:60:60"], 12000),         # a product beyond the cap
+])
+def test_a_sweep_beyond_the_default_cap_is_refused_naming_the_way_on(tmp_path, capsys,
+                                                                     monkeypatch, params,
+                                                                     count):
+    _no_sweep(monkeypatch)
+    argv = ["sweep", "--kind", "frequencies", "--out", str(tmp_path / "s")]
+    for p in params:
+        argv += ["--param", p]
+    _refused(capsys, argv, f"--param values give {count} cases, more than the default cap "
+             "of 10000", f"give --max-cases {count} (at most 100000)")
+    assert not (tmp_path / "s").exists()
+
+
+def test_max_cases_raises_or_lowers_the_cap_within_its_range(tmp_path, capsys, monkeypatch):
+    from compare.sweeps.grid import DEFAULT_MAX_CASES, MAX_CASES
+
+    assert DEFAULT_MAX_CASES < MAX_CASES
+    base = ["sweep", "--kind", "frequencies", "--param", "omega=0:1:3", "--count", "1",
+            "--out", str(tmp_path / "s")]
+    for bad in ("0", str(MAX_CASES + 1)):
+        _refused(capsys, [*base, "--max-cases", bad],
+                 f"--max-cases must be in [1, {MAX_CASES}]", f"got {bad}")
+    _refused(capsys, [*base, "--max-cases", "2"],
+             "--param values give 3 cases, more than --max-cases 2")
+    assert not (tmp_path / "s").exists()
+    assert main([*base, "--max-cases", "3", "--workers", "1"]) == 0, capsys.readouterr().err
+    assert len((tmp_path / "s" / "results.csv").read_text().splitlines()) == 4
+    monkeypatch.undo()
+    _no_sweep(monkeypatch)  # an explicit cap above the default lets 12 000 cases through
+    _refused(capsys, ["sweep", "--kind", "frequencies", "--param", "omega=0:5:12000",
+                      "--max-cases", "12000", "--out", str(tmp_path / "big")], _REACHED)

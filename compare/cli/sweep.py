@@ -46,6 +46,25 @@ def _check_spins(kind: str, cases) -> None:
             continue  # a structure out of its range: that case is recorded as an error
 
 
+def _check_case_count(parameters, max_cases: int | None) -> None:
+    """Refuse, before anything runs, a grid larger than ``--max-cases`` (default
+    DEFAULT_MAX_CASES, chosen from the measured cost of a case; at most MAX_CASES, memory)."""
+    from compare.sweeps.grid import DEFAULT_MAX_CASES, MAX_CASES, case_count
+
+    check_size("--max-cases", max_cases, 1, MAX_CASES, " (the table is held in memory)")
+    cap = DEFAULT_MAX_CASES if max_cases is None else max_cases
+    total = case_count(list(parameters))
+    if total <= cap:
+        return
+    if max_cases is None:
+        raise UsageError(f"flexsat: error: --param values give {total} cases, more than the "
+                         f"default cap of {cap} (0.2-1.5 s a maneuver case, 7-70 ms a "
+                         "frequency case on one process); to run them give --max-cases "
+                         f"{min(total, MAX_CASES)} (at most {MAX_CASES}), or split the sweep")
+    raise UsageError(f"flexsat: error: --param values give {total} cases, more than "
+                     f"--max-cases {cap}; raise it (at most {MAX_CASES}) or split the sweep")
+
+
 def _check_out(out: str) -> None:
     """Refuse an output folder the sweep cannot write, or one holding a table, summary or
     journal no sweep wrote (it would be replaced, or appended to)."""
@@ -99,6 +118,7 @@ def _sweep(args: argparse.Namespace) -> str:
         parameters = tuple(parse_parameter(text, kind) for text in args.param)
     except ValueError as exc:
         raise UsageError(f"flexsat: error: {exc}") from None
+    _check_case_count(parameters, args.max_cases)
     args.scene = args.scene_file
     if kind == "frequencies" and args.atol_tip is not None:
         raise UsageError("flexsat: error: --atol-tip applies to --kind torque or slew only "
@@ -189,6 +209,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="worker processes (default: all processors; 1 = this process)")
     p.add_argument("--scheduler", metavar="ADDRESS",
                    help="run on the Dask cluster at this scheduler address (flexsat[dask])")
+    p.add_argument("--max-cases", type=integer, dest="max_cases", metavar="N",
+                   help="largest grid the sweep runs (1-100000, default 10000: about 0.2-1.5 "
+                   "s a maneuver case, 7-70 ms a frequency case on one process)")
     p.add_argument("--retry-failed", action="store_true",
                    help="run again the cases recorded with status error")
     p.set_defaults(run=_sweep)

@@ -14,10 +14,18 @@ from dataclasses import dataclass
 from compare.scenes.case import MIN_T_END_S
 
 __all__ = ["PARAMETERS", "KINDS", "Parameter", "parse_parameter", "grid", "case_defaults",
-           "MAX_CASES"]
+           "MAX_CASES", "DEFAULT_MAX_CASES", "case_count"]
 
 MAX_CASES = 100_000
 """Cases one sweep takes: its journal, CSV and summary are held in memory at the end."""
+
+DEFAULT_MAX_CASES = 10_000
+"""Cases a sweep takes unless ``--max-cases`` allows more (up to :data:`MAX_CASES`). From the
+measured cost of a case on one process (``flexsat bench sweep``, docs/guide/sweeps.md): a
+40 s torque slew 0.17–1.5 s (quiet machine to load 3 on 2 cores), a 60 s spin-up ~0.35 s,
+an AMM frequency case 7–30 ms, an FE one ~70 ms. 10 000 cases are then 0.5–4 h of maneuvers
+and 1–12 min of frequencies on one process: beyond it, a typo in a count (``0:5:100000``
+for ``0:5:100``) is far likelier than a study, and the sweep is refused before it starts."""
 
 KINDS: tuple[str, ...] = ("torque", "slew", "frequencies")
 
@@ -141,6 +149,11 @@ def parse_parameter(text: str, kind: str) -> Parameter:
     return Parameter(name, values)
 
 
+def case_count(parameters: list[Parameter]) -> int:
+    """Number of grid points: the product of the parameters' value counts."""
+    return math.prod(len(p.values) for p in parameters)
+
+
 def grid(parameters: list[Parameter]) -> list[dict[str, float]]:
     """Every combination of the parameters' values, the last parameter varying fastest.
 
@@ -152,7 +165,7 @@ def grid(parameters: list[Parameter]) -> list[dict[str, float]]:
     names = [p.name for p in parameters]
     if len(set(names)) != len(names):
         raise ValueError(f"--param names must be distinct, got {', '.join(names)}")
-    total = math.prod(len(p.values) for p in parameters)
+    total = case_count(parameters)
     if total > MAX_CASES:
         raise ValueError(f"--param values give {total} cases, more than {MAX_CASES} (the largest "
                          "sweep one run takes): split the sweep")
