@@ -4,6 +4,8 @@ matplotlib's cache warning, and a sweep too large to finish. Each test failed be
 
 from __future__ import annotations
 
+import errno
+import io
 import os
 import subprocess
 import sys
@@ -180,12 +182,34 @@ def _one_stdout_line(done):
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
-def test_a_full_stdout_is_one_line_and_the_csv_is_whole(tmp_path):
-    # was exit 1 "cannot write output", which reads as if the CSV had failed
+def test_a_full_stdout_is_found_before_the_work(tmp_path):
+    # was exit 1 "cannot write output" after the run, its CSV written: it read as if the
+    # CSV had failed; a zero-byte write to stdout now finds it before anything runs
     with open("/dev/full", "w") as full:
         done = _flexsat([*_SIMULATE, "--csv", "t.csv"], tmp_path, full)
     _one_stdout_line(done)
-    assert "No space left on device" in done.stderr
+    assert "No space left on device (nothing computed or written)" in done.stderr
+    assert list(tmp_path.iterdir()) == []
+
+
+class _FullLater(io.RawIOBase):
+    """A stdout that passes the zero-byte probe and fails when the output comes."""
+
+    def writable(self) -> bool:
+        return True
+
+    def write(self, data) -> int:
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+
+def test_a_stdout_that_fails_at_the_end_leaves_the_csv_whole(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(sys, "stdout", io.TextIOWrapper(io.BufferedWriter(_FullLater())))
+    code = main([*_SIMULATE, "--csv", "t.csv"])
+    err = capsys.readouterr().err
+    assert code == 1 and err.count("\n") == 1, err
+    assert ("cannot write to stdout: No space left on device (files the command wrote are "
+            "complete)") in err
     rows = (tmp_path / "t.csv").read_text().splitlines()
     assert len(rows) == 401 and rows[-1].split(",")[0] == "1.0"  # every sample, to t_end
     assert sorted(p.name for p in tmp_path.iterdir()) == ["t.csv"]  # no temporary left

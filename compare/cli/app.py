@@ -146,6 +146,10 @@ def _printable_stdout() -> Iterator[None]:
 class _StdoutFailed(Exception):
     """stdout could not take the command's output (full, closed, an I/O error)."""
 
+    def __init__(self, reason: str, before: bool = False) -> None:
+        super().__init__(reason)
+        self.before = before  # found before the command ran: nothing computed or written
+
 
 class _ReaderGone(Exception):
     """stdout is a pipe whose reader has exited (``| head -1``)."""
@@ -168,10 +172,29 @@ def _write_stdout(text: str | None) -> None:
         raise _stdout_error(exc) from None
 
 
-def _stdout_error(exc: OSError) -> Exception:
+def _stdout_error(exc: OSError, before: bool = False) -> Exception:
     if isinstance(exc, BrokenPipeError):
         return _ReaderGone()
-    return _StdoutFailed(exc.strerror or str(exc))
+    return _StdoutFailed(exc.strerror or str(exc), before)
+
+
+def _probe_stdout() -> None:
+    """Before any work, a zero-byte write to the process's stdout: a device that takes no
+    write (``> /dev/full``) or a closed stdout (``>&-``) is found before the command computes
+    or writes anything. (A disk that fills up, a reader that leaves, are found at the end.)"""
+    stream = sys.stdout
+    if stream is None:
+        raise _StdoutFailed("it is closed", before=True)
+    if stream is not sys.__stdout__:  # a caller's or a test's stream: not ours to probe
+        return
+    try:
+        fd = stream.fileno()
+    except (AttributeError, ValueError, OSError):
+        return
+    try:
+        os.write(fd, b"")
+    except OSError as exc:
+        raise _stdout_error(exc, before=True) from None
 
 
 def _silence_stdout() -> None:
@@ -193,6 +216,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         with (_sigterm_cleans_up(), np.errstate(all="ignore"), _printable_stdout(),
               quiet_cache_warning()):
+            _probe_stdout()
             try:
                 args = build_parser().parse_args(argv)
             except SystemExit as exc:
@@ -211,8 +235,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_READER_GONE
     except _StdoutFailed as exc:
         _silence_stdout()
-        print(f"flexsat: error: cannot write to stdout: {exc} (files the command wrote are "
-              "complete)", file=sys.stderr)
+        what = ("nothing computed or written" if exc.before
+                else "files the command wrote are complete")
+        print(f"flexsat: error: cannot write to stdout: {exc} ({what})", file=sys.stderr)
         return EXIT_FAILURE
     except UsageError as exc:
         print(_one_line(exc), file=sys.stderr)
