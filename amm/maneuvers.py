@@ -16,13 +16,19 @@ import numpy as np
 from . import _codes
 from ._checks import check_finite
 
-__all__ = ["SpinUp", "TorqueSlew", "Maneuver"]
+__all__ = ["SpinUp", "TorqueSlew", "Maneuver", "MIN_DURATION_S"]
+
+MIN_DURATION_S = 1e-9
+"""Shortest maneuver (s): a run is split at its end, and a first segment shorter than this is
+below what the integrators can step (the same floor as ``amm.simulation.MIN_T_END_S``: a
+t_f or T of 1e-308 s ended as "step size collapsed" at t = 0)."""
 
 
-def _positive(value: object, name: str) -> float:
+def _duration(value: object, name: str) -> float:
     value = check_finite(value, name)
-    if not value > 0:
-        raise ValueError(f"{name} must be > 0, got {value!r}")
+    if not value >= MIN_DURATION_S:
+        raise ValueError(f"{name} must be >= {MIN_DURATION_S:g} s (the integrators' step floor "
+                         f"is 1e-14·max(1, t) s), got {value!r}")
     return value
 
 
@@ -54,7 +60,7 @@ class SpinUp:
     def __post_init__(self) -> None:
         object.__setattr__(self, "final_rate_rad_s",
                            check_finite(self.final_rate_rad_s, "final_rate_rad_s"))
-        object.__setattr__(self, "duration_s", _positive(self.duration_s, "duration_s"))
+        object.__setattr__(self, "duration_s", _duration(self.duration_s, "duration_s"))
 
     @property
     def end_s(self) -> float:
@@ -114,7 +120,7 @@ class TorqueSlew:
     def __post_init__(self) -> None:
         object.__setattr__(self, "peak_torque_n_m",
                            check_finite(self.peak_torque_n_m, "peak_torque_n_m"))
-        object.__setattr__(self, "period_s", _positive(self.period_s, "period_s"))
+        object.__setattr__(self, "period_s", _duration(self.period_s, "period_s"))
 
     @property
     def end_s(self) -> float:

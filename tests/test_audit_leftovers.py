@@ -29,10 +29,32 @@ def _refused(capsys, argv, *messages):
 
 
 def test_the_shortest_run_is_one_constant():
+    import amm.maneuvers
     import amm.simulation
     from compare.scenes.case import MIN_T_END_S
 
-    assert MIN_T_END_S == amm.simulation.MIN_T_END_S
+    assert MIN_T_END_S == amm.simulation.MIN_T_END_S == amm.maneuvers.MIN_DURATION_S
+
+
+@pytest.mark.parametrize(("maneuver", "flag"), [("slew", "--tf"), ("torque", "--period")])
+def test_simulate_refuses_a_maneuver_shorter_than_the_step_floor(capsys, maneuver, flag):
+    # was exit 1 "step size collapsed ... at t = 0 s": the run is split at t_f or T
+    _refused(capsys, ["simulate", maneuver, "--model", "foam", flag, "1e-308"],
+             f"{flag} must be >= 1e-09 s", "got 1e-308")
+
+
+def test_the_api_refuses_a_maneuver_shorter_than_the_step_floor_and_flies_the_shortest():
+    import amm
+    from amm.maneuvers import SpinUp, TorqueSlew
+    from amm.simulation import simulate
+
+    with pytest.raises(ValueError, match=r"duration_s must be >= 1e-09 s"):
+        SpinUp(1.0, 1e-308)
+    with pytest.raises(ValueError, match=r"period_s must be >= 1e-09 s"):
+        TorqueSlew(300.0, 1e-10)
+    run = simulate(amm.PAPER_SATELLITE, SpinUp(0.1, 1e-9), "foam", t_end_s=1e-3, modes=1,
+                   samples=3)
+    assert run.status == "ok" and run.t_stop_s == 1e-3, run.stop_reason
 
 
 @pytest.mark.parametrize("t_end", ["1e-300", "1e-10", "0"])
@@ -67,19 +89,22 @@ def test_the_shortest_run_and_a_tail_shorter_than_the_floor_are_flown(method):
         assert run.t_s[-1] == t_end and run.t_stop_s == t_end
 
 
-def test_sweep_refuses_a_t_end_below_the_step_floor(tmp_path, capsys):
-    _refused(capsys, ["sweep", "--param", "t_end=1e-12,1", "--out", str(tmp_path / "s")],
-             "--param t_end: values must be >= 1e-09 s, got 1e-12")
+@pytest.mark.parametrize(("kind", "param"), [("torque", "t_end"), ("torque", "period"),
+                                             ("slew", "tf")])
+def test_sweep_refuses_a_span_below_the_step_floor(tmp_path, capsys, kind, param):
+    _refused(capsys, ["sweep", "--kind", kind, "--param", f"{param}=1e-12,1", "--out",
+                      str(tmp_path / "s")],
+             f"--param {param}: values must be >= 1e-09 s, got 1e-12")
     assert not (tmp_path / "s").exists()
 
 
-def test_a_scene_t_end_below_the_step_floor_is_refused(tmp_path, capsys):
-    from compare.scenes.parse import SceneError, load_case  # noqa: F401
-
+@pytest.mark.parametrize(("period", "t_end", "key"), [("15.0", "1e-12", "t_end_s"),
+                                                     ("1e-12", "1.0", "period_s")])
+def test_a_scene_span_below_the_step_floor_is_refused(tmp_path, capsys, period, t_end, key):
     scene = tmp_path / "s.toml"
-    scene.write_text(_SCENE.format(t_end="1e-12"))
+    scene.write_text(_SCENE.format(period=period, t_end=t_end))
     _refused(capsys, ["run", str(scene), "--out", str(tmp_path / "r")],
-             "t_end_s must be >= 1e-09, got 1e-12")
+             f"{key} must be >= 1e-09, got 1e-12")
     assert not (tmp_path / "r").exists()
 
 
@@ -96,7 +121,7 @@ inertia = 500.0
 kind = "torque-slew"
 name = "short"
 peak_torque_n_m = 300.0
-period_s = 15.0
+period_s = {period}
 t_end_s = {t_end}
 """
 

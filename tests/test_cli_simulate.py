@@ -89,7 +89,7 @@ def test_csv_and_plot(tmp_path, capsys):
 
 
 @pytest.mark.parametrize(("argv", "message"), [
-    (["simulate", "slew", "--model", "foam", "--tf", "0"], "duration_s must be > 0"),
+    (["simulate", "slew", "--model", "foam", "--tf", "0"], "--tf must be >= 1e-09 s"),
     (["simulate", "slew", "--model", "foam", "--t-end", "-1"], "--t-end must be >= 1e-09 s"),
     (["simulate", "torque", "--model", "foam", "--tau0", "inf"],
      "argument --tau0: must be a finite number, got 'inf'"),

@@ -170,10 +170,10 @@ def test_sweep_matches_single_runs():
 
 
 @pytest.mark.parametrize(("call", "message"), [
-    (lambda: SpinUp(1.0, 0.0), r"duration_s must be > 0, got 0.0"),
+    (lambda: SpinUp(1.0, 0.0), r"duration_s must be >= 1e-09 s .*, got 0.0"),
     (lambda: SpinUp(math.nan, 20.0), r"final_rate_rad_s must be a finite real number"),
     (lambda: TorqueSlew(math.inf, 15.0), r"peak_torque_n_m must be a finite real number"),
-    (lambda: TorqueSlew(300.0, -1.0), r"period_s must be > 0, got -1.0"),
+    (lambda: TorqueSlew(300.0, -1.0), r"period_s must be >= 1e-09 s .*, got -1.0"),
     (lambda: simulate(SAT, SLEW_300, "foam", -5.0), r"t_end_s must be >= 1e-09 s .*, got -5.0"),
     (lambda: simulate(SAT, SLEW_300, "foam", math.nan), r"t_end_s must be a finite real"),
     (lambda: simulate(SAT, SLEW_300, "natural"), r"model must be one of \('foam', 'tlam'\)"),

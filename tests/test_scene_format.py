@@ -161,7 +161,7 @@ def _rows(text, row, key, value):
     (BEAM + HUB + '[[analysis]]\nkind = "spin-up"\nfinal_rate_rad_s = 1.0\nmodel = "natural"\n',
      "(spin-up) model must be one of ('foam', 'tlam')"),
     (BEAM + HUB + '[[analysis]]\nkind = "spin-up"\nfinal_rate_rad_s = 1.0\n'
-     'duration_s = 0.0\n', "duration_s must be > 0"),
+     'duration_s = 0.0\n', "duration_s must be >= 1e-09"),
     (BEAM + "[hub]\nradius = 1.0\n" + '[[analysis]]\nkind = "torque-slew"\n'
      'peak_torque_n_m = 1.0\nperiod_s = 1.0\n', "(torque-slew) needs [hub] inertia"),
     (BEAM + "[hub]\nradius = 1.0\n" + '[[analysis]]\nkind = "frequencies"\nhub = "free"\n',

@@ -55,8 +55,8 @@ def test_range_and_list_values():
     ("modes=300", "frequencies", "in \\[1, 200\\]"),
     ("elements=20000", "frequencies", "in \\[1, 12000\\]"),
     ("t_end=-1", "torque", "t_end: values must be >= 1e-09 s"),
-    ("period=0", "torque", "period: values must be > 0"),
-    ("tf=0:1:2", "slew", "tf: values must be > 0"),
+    ("period=0", "torque", "period: values must be >= 1e-09 s"),
+    ("tf=0:1:2", "slew", "tf: values must be >= 1e-09 s"),
 ])
 def test_bad_parameters_are_refused(text, kind, message):
     with pytest.raises(ValueError, match=message):

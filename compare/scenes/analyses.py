@@ -6,6 +6,7 @@ import math
 
 from compare.scenes.beam_scene import Scene, SceneError
 from compare.scenes.case import (
+    MIN_T_END_S,
     Accuracy,
     Analysis,
     Campbell,
@@ -70,7 +71,7 @@ def parse_analysis(table: dict, index: int, where: str, scene: Scene, rotation: 
         atol = tolerance("atol_tip_m", accuracy.atol_tip_m, 1e-12, scene.length)
         if kind == "spin-up":
             rate = _one_of(table, where, "final_rate_rad_s", "final_rpm", required=True)
-            duration = number(table, "duration_s", where, low=0.0, strict=True) \
+            duration = number(table, "duration_s", where, low=MIN_T_END_S) \
                 if "duration_s" in table else 20.0
             t_end = _end(table, where, duration)
             return SpinUpRun(name, rate, duration, t_end, model, atol)
@@ -81,7 +82,7 @@ def parse_analysis(table: dict, index: int, where: str, scene: Scene, rotation: 
             if key not in table:
                 raise SceneError(f"{where} missing key {key}")
         torque = number(table, "peak_torque_n_m", where)
-        period = number(table, "period_s", where, low=0.0, strict=True)
+        period = number(table, "period_s", where, low=MIN_T_END_S)
         return TorqueSlewRun(name, torque, period, _end(table, where, period), model, atol)
 
     rtol = tolerance("rtol", accuracy.rtol, *RTOL_RANGE)
@@ -143,7 +144,6 @@ def _state_space(table: dict, where: str, scene: Scene, name: str, rtol: float,
 
 def _end(table: dict, where: str, maneuver_s: float) -> float:
     """``t_end_s``, by default three maneuver durations (the paper: 20 s spin-up, 60 s run)."""
-    from compare.scenes.case import MIN_T_END_S
     from compare.scenes.parse import number
 
     if "t_end_s" not in table:

@@ -26,7 +26,8 @@ MIN_T_END_S = 1e-9
 """Shortest maneuver run (s) a command, scene or sweep takes: ``amm.simulation.MIN_T_END_S``,
 repeated here so that a refusal costs no numba import (a test checks the two agree). Below
 it the integrators' step floor (1e-14·max(1, t) s) ends the run as "step size collapsed"
-(docs/guide/maneuvers.md)."""
+(docs/guide/maneuvers.md). The same bound holds for a maneuver's duration t_f or period T
+(``amm.maneuvers.MIN_DURATION_S``): the run is split at its end."""
 
 ANALYSIS_KINDS = ("frequencies", "campbell", "critical-speed", "spin-up", "torque-slew",
                   "state-space")

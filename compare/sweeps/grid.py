@@ -43,8 +43,8 @@ _CASE_RANGES: dict[str, tuple[float, float, str]] = {
     "modes": (1, 200, "in [1, 200]"),             # as flexsat simulate/frequencies --modes
     "elements": (1, 12000, "in [1, 12000]"),      # fem_beam.operators.MAX_ELEMENTS
     "t_end": (MIN_T_END_S, math.inf, f">= {MIN_T_END_S:g} s"),  # the integrators' floor
-    "period": (0.0, math.inf, "> 0"),
-    "tf": (0.0, math.inf, "> 0"),
+    "period": (MIN_T_END_S, math.inf, f">= {MIN_T_END_S:g} s"),  # the run is split at T
+    "tf": (MIN_T_END_S, math.inf, f">= {MIN_T_END_S:g} s"),
 }
 """Case settings refused at parse time, as the single commands refuse them (a structure field
 out of its range is one case's error, recorded with its message)."""
