@@ -166,7 +166,9 @@ def _write_stdout(text: str | None) -> None:
         if text is not None:
             stream.write(text + "\n")
         stream.flush()
-    except ValueError:  # a closed file object
+    except ValueError:
+        if not getattr(stream, "closed", False):  # an encoding error is not a closed stream
+            raise
         raise _StdoutFailed("it is closed") from None
     except OSError as exc:
         raise _stdout_error(exc) from None
