@@ -22,11 +22,12 @@ from .meshing import DEFAULT_TOLERANCE, MeshChoice, choose_elements, converged_m
 from .modal import FrequencyResult, frequencies_on, result_on
 from .models import check_model, check_omega
 from .operators import assemble
+from .shape_errors import ModeShapes, mode_shapes
 from .static import tip_load_deflection
 from .structure import Beam
 
 __all__ = ["frequencies", "converged_frequencies", "campbell", "critical_speed",
-           "tip_deflection", "write_modes_vtu"]
+           "tip_deflection", "write_modes_vtu", "write_mode_shapes_vtu", "shape_field_data"]
 
 
 def _elements(beam: Beam, model: str, omegas: list[float], count: int,
@@ -171,7 +172,8 @@ def tip_deflection(beam: Beam, omega_rad_s: float, model: str, tip_force_n: floa
 
 
 def write_modes_vtu(path: str | os.PathLike, beam: Beam, omega_rad_s: float, model: str = "foam",
-                    count: int = 5, elements: int | None = None, full: bool = False) -> Path:
+                    count: int = 5, elements: int | None = None, full: bool = False,
+                    result=None) -> Path:
     """Write ``count`` mode shapes and the unit-tip-force deflection at Ω to a VTU file.
 
     Point fields: ``mode_1`` … ``mode_K`` (mass-normalized, tip >= 0) and ``tip_load_1n``
@@ -180,17 +182,31 @@ def write_modes_vtu(path: str | os.PathLike, beam: Beam, omega_rad_s: float, mod
     ``mode_k`` is its shape at phase 0 (real part) and ``mode_k_quarter`` a quarter period
     later (imaginary part). A transverse tip force loads no axial DOF in the full model's
     stiffness, so ``tip_load_1n`` is the same static deflection as the inextensible one.
+
+    Field data: ``shape_error_<field>``, each field's estimated max-norm nodal error relative
+    to its largest displacement (:mod:`fem_beam.shape_errors`, docs/guide/commands.md), or
+    ``shape_unestimated_<field>`` = 1 where no estimate is meaningful. ``result``: the solve
+    of exactly this request, when the caller has it (it is not solved again).
     """
-    result = frequencies(beam, omega_rad_s, model, count, elements, full=full)
-    ops = assemble(beam, result.elements)
-    transverse = result.displacements_m()
-    shapes = {f"mode_{k + 1}": transverse[:, k].real for k in range(result.count)}
-    axial = None
-    if full:
-        along = result.axial_displacements_m()
-        axial = {f"mode_{k + 1}": along[:, k].real for k in range(result.count)}
-        for k in range(result.count):
-            shapes[f"mode_{k + 1}_quarter"] = transverse[:, k].imag
-            axial[f"mode_{k + 1}_quarter"] = along[:, k].imag
-    shapes["tip_load_1n"] = tip_load_deflection(ops, omega_rad_s, model, 1.0)[0::2]
-    return write_shapes_vtu(path, result.node_x_m, beam.hub_radius, beam.plane, shapes, axial)
+    ne = elements if elements is not None else (
+        result.elements if result is not None else
+        _elements(beam, model, [check_omega(omega_rad_s)], count, None, _flag(full)))
+    shapes = mode_shapes(beam, omega_rad_s, model, count, ne, full=full, result=result)
+    return write_mode_shapes_vtu(path, beam, shapes)
+
+
+def shape_field_data(shapes: ModeShapes) -> dict[str, float]:
+    """The VTU field data of :func:`write_modes_vtu`: one number per written field."""
+    data = {}
+    for name, estimate in shapes.estimates.items():
+        if estimate.error is None:
+            data[f"shape_unestimated_{name}"] = 1.0
+        else:
+            data[f"shape_error_{name}"] = estimate.error
+    return data
+
+
+def write_mode_shapes_vtu(path: str | os.PathLike, beam: Beam, shapes: ModeShapes) -> Path:
+    """Write :func:`fem_beam.shape_errors.mode_shapes` fields and their estimates."""
+    return write_shapes_vtu(path, shapes.result.node_x_m, beam.hub_radius, beam.plane,
+                            shapes.transverse, shapes.axial, shape_field_data(shapes))

@@ -80,11 +80,29 @@ def campbell_rows(result: fem_beam.CampbellResult) -> tuple[list[str], list[list
 
 
 def write_modes(path: str | os.PathLike, beam: fem_beam.Beam, omega_rad_s: float, model: str,
-                count: int, elements: int | None, full: bool = False) -> dict:
-    """Write the VTU file and return a summary payload."""
+                count: int, elements: int | None, full: bool = False, result=None) -> dict:
+    """Write the VTU file (fields and their error estimates) and return a summary payload.
+
+    ``result``: the solve of exactly this request when the caller has it (the selector
+    solved it), else it is solved here. ``shape_errors``: per written field, the estimate of
+    :mod:`fem_beam.shape_errors` (``error`` None when not meaningful, with its ``note``);
+    ``largest_shape_error``: the field with the largest (a field without one first).
+    """
+    from fem_beam.shape_errors import mode_shapes
+    from fem_beam.solve import write_mode_shapes_vtu
+
     if not str(path).endswith(".vtu"):
         raise ValueError(f"--vtu must name a .vtu file, got {str(path)!r}")
-    written = fem_beam.write_modes_vtu(path, beam, omega_rad_s, model, count, elements,
-                                       full=full)
+    if elements is None:
+        if result is None:
+            result = fem_beam.frequencies(beam, omega_rad_s, model, count, full=full)
+        elements = result.elements
+    shapes = mode_shapes(beam, omega_rad_s, model, count, elements, full=full, result=result)
+    written = write_mode_shapes_vtu(path, beam, shapes)
+    largest = shapes.largest()
     return {"vtu": str(written), "model": model, "omega_rad_s": omega_rad_s, "count": count,
-            "full": full}
+            "full": full, "elements": elements,
+            "shape_check_elements": list(shapes.check_elements),
+            "shape_errors": {name: e.to_dict() for name, e in shapes.estimates.items()},
+            "largest_shape_error": None if largest is None else
+            {"field": largest.name, **largest.to_dict()}}
