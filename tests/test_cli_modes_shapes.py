@@ -1,0 +1,49 @@
+"""``flexsat modes`` states how accurate the written shapes are (fem_beam.shape_errors)."""
+
+from __future__ import annotations
+
+import re
+
+from compare.cli.app import main
+from fem_beam import PAPER_BEAM
+from fem_beam.export import read_field_data_vtu
+from fem_beam.shape_errors import mode_shapes
+
+
+def _run(capsys, *args) -> str:
+    assert main(["modes", *args]) == 0
+    return capsys.readouterr().out
+
+
+def test_the_largest_shape_estimate_is_printed_and_written(tmp_path, capsys):
+    path = tmp_path / "m.vtu"
+    out = _run(capsys, "--omega", "1", "--vtu", str(path))
+    # the default request: the full model on NE = 104 (the frequencies' choice)
+    assert "chosen model fe NE = 104" in out and "full-model" in out
+    shapes = mode_shapes(PAPER_BEAM, 1.0, "foam", 5, 104, full=True)
+    largest = shapes.largest()
+    assert (f"shape error <= {largest.error:.1e} (max-norm, relative to each field's largest "
+            f"displacement; largest: {largest.name}, checked on NE = 52 and 26)") in out
+    assert "NOT MET" not in out and largest.error <= 1e-6
+    data = read_field_data_vtu(path)
+    assert data == {f"shape_error_{name}": e.error for name, e in shapes.estimates.items()}
+
+
+def test_shapes_over_the_tolerance_are_said_plainly_with_a_mesh_that_meets_it(tmp_path, capsys):
+    # twelve modes: the frequencies meet 1e-6 on 264 elements, the shapes of the highest do not
+    out = _run(capsys, "--omega", "1", "--count", "12", "--vtu", str(tmp_path / "m.vtu"))
+    assert "estimated error" in out and "\nNOT MET" not in out  # the frequencies are met
+    found = re.search(r"SHAPES NOT MET: (\S+) estimated (\S+) > 1\.0e-06 .*--elements (\d+) "
+                      "should meet it", out)
+    assert found and float(found[2]) > 1e-6
+    out = _run(capsys, "--omega", "1", "--count", "12", "--elements", found[3], "--vtu",
+               str(tmp_path / "m.vtu"))
+    assert "SHAPES NOT MET" not in out and "shape error <= " in out
+
+
+def test_shapes_whose_estimate_means_nothing_say_so(tmp_path, capsys):
+    # two elements for three modes: the check meshes move the third mode across the fourth
+    out = _run(capsys, "--omega", "1", "--elements", "2", "--count", "3", "--vtu",
+               str(tmp_path / "m.vtu"))
+    assert "not estimated" in out and "accuracy is unknown" in out
+    assert "shape error <=" not in out
