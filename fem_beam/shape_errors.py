@@ -14,7 +14,7 @@ With ``f_h − f* ≈ C h^p``, the gaps d₁ (answer to the nearer check) and d�
 checks) give the observed order p = log₂(d₂/d₁) (coarse checks; log₂(d₁/d₂) for finer ones)
 and the error d₁/(2^p − 1) (coarse checks; d₁/(1 − 2^−p) for finer ones). Nodal values of
 cubic Hermite elements converge as h⁴ (measured: p = 3.97–4.00 for the five lowest
-cantilever modes and for the spinning beam, docs/guide/commands.md); the order used is the
+cantilever modes from NE = 64 on, docs/guide/commands.md); the order used is the
 observed one capped at 4, and below 1 the sequence is not converging and no estimate is
 claimed. The estimate is multiplied by :data:`SAFETY` so that it bounds the error rather than
 equals it, and a round-off floor :func:`roundoff_floor` is added (a direct solve at rest
@@ -46,9 +46,10 @@ __all__ = ["FieldEstimate", "ModeShapes", "mode_shapes", "shape_fields", "check_
            "SAFETY", "DEGENERACY_SHARE", "roundoff_floor", "TIP_LOAD"]
 
 SAFETY = 1.5
-"""Factor on the Richardson estimate: measured estimate/true of the raw estimate is 0.93–2.4
-(cantilever at rest, spinning beam against the assumed-mode route); with it the written
-estimate bounds the error."""
+"""Factor on the Richardson estimate: the bare extrapolation measured 0.95–2.8 of the true
+error (0.95–1.1 once the checks are in the h⁴ regime; cantilever at rest, the assumed-mode
+route at spin, a fine mesh for the full model and the static deflection), so with it the
+written estimate bounds the error (tests/test_shape_errors.py)."""
 
 DEGENERACY_SHARE = 0.1
 """Largest eigenvalue move on the check meshes, as a share of the distance to the nearest
@@ -66,9 +67,10 @@ _ZERO_FIELD = 1e-10
 def roundoff_floor(elements: int) -> float:
     """Round-off of nodal displacements on ``elements`` elements, relative to the largest.
 
-    Measured (tests/test_shape_errors.py): the direct solve's static deflection at rest,
-    which Hermite elements give exactly, and the refined cantilever modes at NE = 2000–4000
-    are off by at most 0.14·ε·NE^1.5 (NE = 50–4000); the floor is 0.5·ε·NE^1.5. A mode's
+    Measured: the direct solve's static deflection at rest, which Hermite elements give
+    exactly, and the refined cantilever modes at NE = 2000–4000 are off by at most
+    0.14·ε·NE^1.5 (NE = 50–4000; tests/test_shape_errors.py checks the static one up to
+    NE = 2000); the floor is 0.5·ε·NE^1.5. A mode's
     round-off is relative to the whole mode, so a field that is a small part of it (the
     axial quarter-period field, ~1e-5 of the mode) carries it magnified.
     """
