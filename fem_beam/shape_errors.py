@@ -189,7 +189,7 @@ def _vectors(result, full: bool, reference_axial: np.ndarray | None) -> np.ndarr
     v = result.displacements_m()
     if not full:
         return np.stack([v, np.zeros_like(v)], axis=2)
-    v, s = v[:, :reference_axial.size], result.axial_displacements_m()[:, :reference_axial.size]
+    s = result.axial_displacements_m()
     reference = np.where(reference_axial, s[-1], v[-1])
     phase = np.where(np.abs(reference) > 0, np.conj(reference) / np.abs(reference), 1.0)
     return np.stack([v * phase, s * phase], axis=2)
@@ -233,9 +233,11 @@ def _richardson(d1: float, d2: float, coarse: bool, floor: float,
     return (SAFETY * d1 * factor + floor) / scale, order, ""
 
 
-def _degenerate(fine: np.ndarray, checks: list[np.ndarray], k: int) -> str:
-    """Why mode k's shape is ill-conditioned on these meshes ('' when it is not)."""
-    values = np.concatenate([fine, checks[0][fine.size:]])
+def _degenerate(fine: np.ndarray, checks: list[np.ndarray], beyond: np.ndarray,
+                k: int) -> str:
+    """Why mode k's shape is ill-conditioned on these meshes ('' when it is not); ``beyond``
+    holds the next mode's eigenvalue above the answer's."""
+    values = np.concatenate([fine, beyond])
     others = np.delete(values, k)
     if others.size == 0:
         return ""
@@ -297,14 +299,22 @@ def mode_shapes(beam: Beam, omega_rad_s: float, model: str, count: int, elements
         return ModeShapes(result, transverse, axial,
                           {name: FieldEstimate(name, None, None, note=note)
                            for name in transverse}, meshes)
-    checks = [_solve(beam, omega_rad_s, model, count + 1, ne, full) for ne in meshes]
+    # the checks solve exactly the answer's count: the full model's iterative solve converges
+    # its vectors differently with one mode more (1.6e-8 on the stubby beam's axial mode,
+    # where the mesh changes it by 5e-10), which would read as a gap
+    checks = [_solve(beam, omega_rad_s, model, count, ne, full) for ne in meshes]
+    # the distance from the highest mode to the next one: its eigenvalue only, from the
+    # cheapest mesh (eigenvalues are far more accurate than vectors)
+    beyond = _spectrum(_solve(beam, omega_rad_s, model, count + 1, min(elements, *meshes),
+                              full), full)[count:]
     for ne in meshes:
         tip[ne] = tip_load_deflection(assemble(beam, ne), omega_rad_s, model, 1.0)[0::2]
-    estimates = _estimates(beam, result, checks, tip, full, meshes)
+    estimates = _estimates(beam, result, checks, tip, full, meshes, beyond)
     return ModeShapes(result, transverse, axial, estimates, meshes)
 
 
-def _estimates(beam: Beam, result, checks, tip: dict, full: bool, meshes) -> dict:
+def _estimates(beam: Beam, result, checks, tip: dict, full: bool, meshes,
+               beyond: np.ndarray) -> dict:
     elements, count, length = result.elements, result.count, beam.length
     coarse = meshes[0] < elements
     floor = roundoff_floor(max(elements, *meshes))
@@ -314,7 +324,7 @@ def _estimates(beam: Beam, result, checks, tip: dict, full: bool, meshes) -> dic
         reference_axial = (np.abs(result.axial_displacements_m()[-1])
                            > np.abs(result.displacements_m()[-1]))
     x = [result.node_x_m] + [c.node_x_m for c in checks]
-    modes = [_vectors(r, full, reference_axial)[:, :count] for r in [result, *checks]]
+    modes = [_vectors(r, full, reference_axial) for r in [result, *checks]]
     estimates = {}
     parts = [("", np.real)] + ([("_quarter", np.imag)] if full else [])
     spectra = [_spectrum(r, full) for r in [result, *checks]]
@@ -329,7 +339,7 @@ def _estimates(beam: Beam, result, checks, tip: dict, full: bool, meshes) -> dic
             relative_to = "field" if field_max > _ZERO_FIELD * mode_max else "mode"
             scale = field_max if relative_to == "field" else mode_max
             note = "" if nested1 and nested2 else "the check meshes' nodes are not nested"
-            note = note or _degenerate(spectra[0][:count], spectra[1:], k)
+            note = note or _degenerate(spectra[0], spectra[1:], beyond, k)
             if note:
                 estimates[name] = FieldEstimate(name, None, None, relative_to, note)
                 continue

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from pathlib import Path
 
 from compare.cli.app import main
 from fem_beam import PAPER_BEAM
@@ -47,3 +48,23 @@ def test_shapes_whose_estimate_means_nothing_say_so(tmp_path, capsys):
                str(tmp_path / "m.vtu"))
     assert "not estimated" in out and "accuracy is unknown" in out
     assert "shape error <=" not in out
+
+
+def test_an_explicit_coarse_mesh_names_the_mesh_its_shapes_need(tmp_path, capsys):
+    out = _run(capsys, "--model", "tlam", "--omega", "2.5", "--elements", "8", "--count", "3",
+               "--vtu", str(tmp_path / "m.vtu"))
+    found = re.search(r"SHAPES NOT MET: \S+ estimated \S+ > 1\.0e-06; --elements (\d+) should "
+                      "meet it", out)
+    assert found and "\nNOT MET" in out  # the frequencies miss too: no "more slowly" said
+    out = _run(capsys, "--model", "tlam", "--omega", "2.5", "--elements", found[1], "--count",
+               "3", "--vtu", str(tmp_path / "m.vtu"))
+    assert "SHAPES NOT MET" not in out
+
+
+def test_axial_modes_among_the_bending_ones_are_estimated(tmp_path, capsys):
+    # the stubby beam's full model has axial modes 3 and 5: with one mode more on the check
+    # meshes their solve converged differently and read as "not converging"
+    scene = Path(__file__).parent.parent / "scenes" / "stubby_fast_beam.toml"
+    out = _run(capsys, "--scene", str(scene), "--omega", "1", "--vtu", str(tmp_path / "m.vtu"))
+    assert "include axial ones" in out and "shape error <= " in out
+    assert "not estimated" not in out and "NOT MET" not in out

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -208,29 +209,39 @@ def test_the_given_solve_is_the_one_written():
         mode_shapes(PAPER_BEAM, 1.0, "foam", 3, 48, result=result)
 
 
-@pytest.mark.parametrize("omega", [1.0, 3.0])
-def test_full_model_fields_against_a_fine_mesh(omega):
+def _stubby_beam():
+    from compare.scenes.beam_scene import fe_beam, load_scene
+
+    return fe_beam(load_scene(Path(__file__).parent.parent / "scenes" / "stubby_fast_beam.toml"))
+
+
+@pytest.mark.parametrize("case", ["paper-1", "paper-3", "stubby-1"])
+def test_full_model_fields_against_a_fine_mesh(case):
     """Both fields of the complex modes (real part and quarter period) against NE = 768.
 
     The quarter-period field of a bending mode is its axial part, ~1e-5 of the mode, so the
     round-off floor (relative to the whole mode) is much of its estimate on finer meshes:
-    those rows are held to the bound only, the others to the measured band too.
+    those rows are held to the bound only, the others to the measured band too. The stubby
+    beam's third and fifth modes are axial ones (3.2 and 9.7 kHz among the bending modes).
     """
-    reference = mode_shapes(PAPER_BEAM, omega, "foam", COUNT, 768, full=True, estimate=False)
+    name, omega = case.split("-")
+    beam = PAPER_BEAM if name == "paper" else _stubby_beam()
+    omega = float(omega)
+    reference = mode_shapes(beam, omega, "foam", COUNT, 768, full=True, estimate=False)
     rows = []
     for elements in (16, 24, 32, 48, 64, 96):
-        shapes = mode_shapes(PAPER_BEAM, omega, "foam", COUNT, elements, full=True)
-        for name, estimate in shapes.estimates.items():
-            if name == TIP_LOAD:
+        shapes = mode_shapes(beam, omega, "foam", COUNT, elements, full=True)
+        for field, estimate in shapes.estimates.items():
+            if field == TIP_LOAD:
                 continue
-            exact = _field(reference, name)[::768 // elements]
-            true = (np.linalg.norm(_field(shapes, name) - exact, axis=1).max()
+            exact = _field(reference, field)[::768 // elements]
+            true = (np.linalg.norm(_field(shapes, field) - exact, axis=1).max()
                     / np.linalg.norm(exact, axis=1).max())
             rows.append((estimate.error, true, estimate.roundoff <= 0.01 * estimate.error))
     assert len(rows) == 60
     ratios = _ratios([row[:2] for row in rows])
     band = _ratios([row[:2] for row in rows if row[2]])
     # measured: every row >= 1.50; the discretization-dominated ones (37 of 60 at 1 rad/s,
-    # 47 at 3 rad/s) 1.50–1.61
+    # 47 at 3 rad/s, 49 on the stubby beam) 1.50–1.61
     assert ratios.min() >= 1.45 and band.size >= 30
     assert band.max() <= 1.7

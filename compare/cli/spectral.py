@@ -420,7 +420,7 @@ def _modes(args: argparse.Namespace) -> str:
         model = f"{args.model} full-model" if full else args.model
         text = (f"wrote {payload['count']} {model} mode shapes at {args.omega:g} rad/s to "
                 f"{args.vtu}: {_mode_list(spectrum)}\n{_accuracy_line(spectrum)}\n"
-                f"{_shape_line(payload, spectrum['tolerance'])}")
+                f"{_shape_line(payload, spectrum['tolerance'], spectrum['met'])}")
     return text
 
 
@@ -444,7 +444,7 @@ def _modes_spectrum(args: argparse.Namespace, scene):
     return payload | accuracy_fields(answer), solved
 
 
-def _shape_line(payload: dict, tolerance: float) -> str:
+def _shape_line(payload: dict, tolerance: float, frequencies_met: bool) -> str:
     """The largest shape estimate (which field), and whether the shapes meet the tolerance.
 
     An estimate is good to its measured band (estimate/true 1.4–2.1, docs/guide/commands.md),
@@ -470,8 +470,8 @@ def _shape_line(payload: dict, tolerance: float) -> str:
                      "a finer mesh only raises it)")
         else:
             suggested = _elements_for(payload["elements"], largest["error"], tolerance)
-            line += (" (the shapes converge more slowly than the frequencies); "
-                     f"--elements {suggested} should meet it")
+            line += (" (the shapes converge more slowly than the frequencies)" if
+                     frequencies_met else "") + f"; --elements {suggested} should meet it"
     return line
 
 
