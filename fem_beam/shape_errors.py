@@ -13,7 +13,7 @@ largest displacement.
 With ``f_h − f* ≈ C h^p``, the gaps d₁ (answer to the nearer check) and d₂ (between the
 checks) give the observed order p = log₂(d₂/d₁) (coarse checks; log₂(d₁/d₂) for finer ones)
 and the error d₁/(2^p − 1) (coarse checks; d₁/(1 − 2^−p) for finer ones). Nodal values of
-cubic Hermite elements converge as h⁴ (measured: p = 3.97–4.00 for the five lowest
+cubic Hermite elements converge as h⁴ (measured: p = 3.93–4.00 for the five lowest
 cantilever modes from NE = 64 on, docs/guide/commands.md); the order used is the
 observed one capped at 4, and below 1 the sequence is not converging and no estimate is
 claimed. The estimate is multiplied by :data:`SAFETY` so that it bounds the error rather than
