@@ -25,6 +25,14 @@ MIN_SAMPLES = 400  # trajectories are written at no fewer dense-output samples
 
 def _simulate(args: argparse.Namespace) -> str:
     from compare.output.progress import compile_notice
+    from compare.scenes.case import MIN_T_END_S
+
+    spans = {"--t-end": args.t_end, "--tf": getattr(args, "tf", None),
+             "--period": getattr(args, "period", None)}
+    for flag, span in spans.items():  # before any compile; the run is split at t_f or T
+        if span is not None and not span >= MIN_T_END_S:
+            raise UsageError(f"flexsat: error: {flag} must be >= {MIN_T_END_S:g} s (the "
+                             f"integrators' step floor is 1e-14·max(1, t) s), got {span!r}")
 
     with compile_notice("the maneuver kernels and DOP853"):  # at import, on a cold cache
         from amm.simulation import DEFAULT_MAX_STEPS, StepBudgetError
@@ -187,12 +195,13 @@ def register(sub: argparse._SubParsersAction) -> None:
         q.add_argument("--model", choices=["foam", "tlam"], required=True)
         if name == "slew":
             q.add_argument("--wf", type=real, default=1.0, help="final hub rate (rad/s)")
-            q.add_argument("--tf", type=real, default=20.0, help="spin-up time (s)")
+            q.add_argument("--tf", type=real, default=20.0, help="spin-up time (s, >= 1e-9)")
         else:
             q.add_argument("--tau0", type=real, default=300.0, help="peak torque (N m)")
-            q.add_argument("--period", type=real, default=15.0, help="torque period T (s)")
+            q.add_argument("--period", type=real, default=15.0,
+                           help="torque period T (s, >= 1e-9)")
         q.add_argument("--t-end", type=real, dest="t_end",
-                       help="end time (s); default 60 (slew) or 40 (torque)")
+                       help="end time (s, >= 1e-9); default 60 (slew) or 40 (torque)")
         q.add_argument("--modes", type=integer, metavar="N",
                        help="assumed modes (default: the fewest meeting --atol-tip)")
         q.add_argument("--atol-tip", type=real, dest="atol_tip", metavar="M",
