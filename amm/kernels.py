@@ -38,6 +38,8 @@ from numba.core import cgutils, types
 from numba.core import cpu as _cpu
 from numba.extending import intrinsic
 
+from ._lean_ops import lean_ops
+
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
            "WORK_ROWS", "jit", "inline", "call_rhs", "rhs_address", "by_symbol",
@@ -77,13 +79,21 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     the option (private ``_nrt``), the function is compiled as usual. ``wrapper=False``: no
     CPython wrapper, for a function only compiled code calls (less to compile). No C-callable
     wrapper either: nothing here takes a function's C address (:func:`call_rhs` calls numba's
-    own entry point), and each wrapper is code to lower, optimize and emit.
+    own entry point), and each wrapper is code to lower, optimize and emit. No rewrites
+    (``no_rewrites``): the kernels have none of what numba's IR rewrites are for (array
+    expressions, constant subscripts, prints, raises; their element subscripts are
+    :mod:`amm._lean_ops`' already), and the passes cost ~0.15 s of a cold start. The
+    function's subscripts and scalar operators are rewritten first
+    (:func:`amm._lean_ops.lean_ops`).
     """
     options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
-                   no_cfunc_wrapper=True)
+                   no_cfunc_wrapper=True, no_rewrites=True)
     if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
         options["_nrt"] = False
-    return nb.njit(signature, **options)
+    compile_ = nb.njit(signature, **options)
+    if nb.config.DISABLE_JIT:
+        return compile_
+    return lambda function: compile_(lean_ops(function))
 
 
 inline = nb.njit(inline="always", error_model="numpy")
