@@ -38,6 +38,10 @@ class HeldSignals:
 
     Examples
     --------
+    (Python's own SIGINT handler first: a process started with SIGINT ignored, as a shell's
+    background job is, would keep ignoring it, and ``deliver`` does what that handler does.)
+
+    >>> inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
     >>> held = HeldSignals()
     >>> with held:
     ...     signal.raise_signal(signal.SIGINT)   # recorded, not raised here
@@ -48,6 +52,7 @@ class HeldSignals:
     ... except KeyboardInterrupt:
     ...     print("delivered")
     delivered
+    >>> _ = signal.signal(signal.SIGINT, inherited)
     """
 
     def __init__(self, signals: Iterable[int] = FORK_SIGNALS) -> None:
