@@ -285,6 +285,22 @@ def test_a_plot_with_an_unwritable_home_prints_no_matplotlib_warning(tmp_path):
     assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_a_plot_with_a_missing_home_creates_no_folder_there(tmp_path):
+    # matplotlib makes a missing home folder with its .config and .cache below (as root:
+    # HOME=<missing> left <missing>/.config/matplotlib and <missing>/.cache/matplotlib)
+    home, scratch = tmp_path / "no-such-home", tmp_path / "tmp"
+    scratch.mkdir()
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("MPLCONFIGDIR", "XDG_CONFIG_HOME", "XDG_CACHE_HOME")}
+    done = _flexsat(_CAMPBELL_PLOT, tmp_path, subprocess.PIPE,
+                    env={**env, "HOME": str(home), "TMPDIR": str(scratch)})
+    assert done.returncode == 0, done.stderr
+    assert not home.exists()
+    assert "atplotlib" not in done.stderr, done.stderr
+    assert (tmp_path / "c.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert list(scratch.iterdir()) == []  # the temporary config folder went with the command
+
+
 def test_the_filter_is_scoped_and_drops_only_the_folder_warning(tmp_path, capsys,
                                                                 monkeypatch):
     import logging
