@@ -83,3 +83,29 @@ def test_samples_are_in_the_models_coordinates():
     assert np.max(np.abs(trajectory.omega_rad_s - reference.omega_rad_s)) < 1e-9
     assert _tip_error(reference, trajectory) < 1e-9
     np.testing.assert_allclose(trajectory.q1, reference.q1, rtol=0, atol=1e-9)
+
+
+_BEAM_MASS = SAT.density * SAT.area * SAT.length
+
+
+@pytest.mark.parametrize("changes", [
+    {"tip_mass": 2 * _BEAM_MASS, "tip_rotary_inertia": 0.5},   # c2 and Js carry the tip body
+    {"hub_inertia": SAT.hub_inertia / 5},                      # a hub the beam moves more
+    {"length": 3.0},                                           # stubby: stiff bending too
+])
+@pytest.mark.parametrize("model", ["foam", "tlam"])
+def test_other_satellites_meet_the_tolerance(changes, model):
+    # the shift's constants (R, c2 = M2⁻¹V2, Js) come from each satellite's own matrices;
+    # measured at rtol 1e-8 on the 50 N·m slew, 0–30 s, against DOP853 at 1e-11: tip error
+    # 0.00–0.02 rtol × L, hub angle 3e-11–2.6e-9 rad
+    import dataclasses
+
+    satellite = dataclasses.replace(SAT, **changes)
+    slew = TorqueSlew(50.0, 15.0)
+    reference = simulate(satellite, slew, model, 30.0, full=True, samples=301, rtol=1e-11,
+                         atol=1e-13, method="compiled", max_steps=5_000_000)
+    trajectory = simulate(satellite, slew, model, 30.0, full=True, samples=301, rtol=1e-8,
+                          atol=1e-10, method="exponential")
+    assert trajectory.status == reference.status == "ok"
+    assert _tip_error(reference, trajectory) < 0.1 * 1e-8 * satellite.length
+    assert np.max(np.abs(trajectory.theta_rad - reference.theta_rad)) < 1e-8
