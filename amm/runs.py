@@ -50,7 +50,8 @@ def _segments(maneuver: Maneuver, t_end: float) -> list[tuple[float, float]]:
     return [(0.0, t_end)]
 
 
-def _reason(status: int, t_stop: float, bound: float, max_steps: int) -> str | None:
+def _reason(status: int, t_stop: float, bound: float, max_steps: int,
+            t_end: float | None = None) -> str | None:
     if status == compiled.STATUS_BOUND:
         return (f"tip deflection exceeded {bound:g} m ({DIVERGENCE_MULTIPLE:g} L) "
                 f"at t = {t_stop:.6g} s")
@@ -59,7 +60,12 @@ def _reason(status: int, t_stop: float, bound: float, max_steps: int) -> str | N
     if status == compiled.STATUS_STEP:
         return f"step size collapsed (below 1e-14 t) at t = {t_stop:.6g} s"
     if status == STATUS_BUDGET:
-        return f"step budget of {max_steps} steps exhausted at t = {t_stop:.6g} s"
+        text = f"step budget of {max_steps} steps exhausted at t = {t_stop:.6g} s"
+        if t_end is not None and 0.0 < t_stop < t_end:
+            # what the whole run would take at the pace so far: the budget to ask for
+            text += (f" (at that pace the run to t = {t_end:.6g} s takes about "
+                     f"{max_steps * t_end / t_stop:.2g} steps)")
+        return text
     return None
 
 
@@ -207,7 +213,7 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
     y_out = np.vstack(rows) if rows else np.zeros((0, prepared.n_state))
     if to_model is not None and len(y_out):
         y_out = to_model(y_out)
-    reason = _reason(status, t_stop, bound, max_steps)
+    reason = _reason(status, t_stop, bound, max_steps, t_end)
     if _STATUS[status] == "failed":
         reason += _beyond_theory(y_out, prepared, bound)
     return (y_out, len(y_out), _STATUS[status], t_stop, (steps, rejected, evaluations),

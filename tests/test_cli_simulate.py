@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import re
 
 import pytest
 
@@ -137,6 +138,9 @@ def test_run_that_uses_up_its_budget_exits_1_without_output(tmp_path, capsys):
                  "1000", "--simplified", "--csv", str(path)]) == 1
     err = capsys.readouterr().err
     assert "step budget of 1000 steps exhausted" in err and err.count("\n") == 1
+    # and what the whole run would take at that pace (measured ~2 700 steps to 40 s)
+    pace = re.search(r"at that pace the run to t = 40 s takes about ([0-9.e+]+) steps", err)
+    assert pace and 1500 < float(pace.group(1)) < 5000, err
     assert not path.exists()
 
 
