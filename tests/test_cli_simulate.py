@@ -194,3 +194,24 @@ def test_not_met_advice_for_the_axial_field_names_what_left_it_out():
                                       "drop --simplified)")
     residual = _not_met(summary, residual=True)
     assert "--simplified" not in residual and "--integrator auto" in residual
+
+
+def test_a_selection_run_that_fails_is_not_called_a_tolerance_out_of_reach(monkeypatch,
+                                                                          capsys):
+    # a rung of the selection that stops before its end (here its budget, as a --t-end of
+    # 2e5 s does after ~4 s) was printed as "cannot meet the tolerance"; it is an error of
+    # the run, with the run's own reason
+    from types import SimpleNamespace
+
+    import compare.selection.maneuvers as selection
+
+    def failed(*args, **kwargs):
+        return SimpleNamespace(status="failed",
+                               stop_reason="step budget of 5 steps exhausted at t = 1 s")
+
+    monkeypatch.setattr(selection, "_fly", failed)
+    assert main(["simulate", "torque", "--model", "foam", "--json"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("flexsat: error: torque-slew: the run with n = 2"), err
+    assert "step budget of 5 steps exhausted" in err and "cannot meet" not in err
+    assert err.count("\n") == 1

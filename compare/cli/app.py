@@ -31,7 +31,7 @@ from compare.cli.common import (
 )
 from compare.held_signals import raise_if_terminated
 from compare.output.matplotlib_cache import quiet_cache_warning
-from compare.selection.records import EXIT_NOT_MET, SelectionError
+from compare.selection.records import EXIT_NOT_MET, RunFailedError, SelectionError
 
 __all__ = ["main", "build_parser", "EXIT_TERMINATED", "EXIT_READER_GONE"]
 
@@ -244,6 +244,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as exc:
         print(_one_line(exc), file=sys.stderr)
         return EXIT_USAGE
+    except RunFailedError as exc:  # a run the answer needed stopped before its end
+        print(_one_line(f"flexsat: error: {exc}"), file=sys.stderr)
+        return EXIT_NOT_MET
     except SelectionError as exc:  # no model within reach meets the tolerance asked for
         print(_one_line(f"flexsat: cannot meet the tolerance: {exc}"), file=sys.stderr)
         return EXIT_NOT_MET

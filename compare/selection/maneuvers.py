@@ -18,7 +18,13 @@ import time
 import numpy as np
 
 from compare.scenes.beam_scene import Scene, amm_satellite
-from compare.selection.records import Answer, LeftOut, ModelRecord, SelectionError
+from compare.selection.records import (
+    Answer,
+    LeftOut,
+    ModelRecord,
+    RunFailedError,
+    SelectionError,
+)
 from compare.selection.spectral import SAFETY
 
 __all__ = ["select_maneuver", "integrator_rtol", "MAX_MANEUVER_MODES", "richer_modes",
@@ -170,7 +176,7 @@ def select_maneuver(scene: Scene, maneuver, model: str, t_end_s: float, atol_tip
         if (n, use_full) not in runs:
             run = _fly(satellite, maneuver, model, t_end_s, n, use_full, rtol, max_steps)
             if run.status == "failed":
-                raise SelectionError(f"{kind}: the run with n = {n}"
+                raise RunFailedError(f"{kind}: the run with n = {n}"
                                      f"{' (full model)' if use_full else ''} failed: "
                                      f"{run.stop_reason}")
             runs[n, use_full] = run

@@ -19,6 +19,12 @@ class SelectionError(Exception):
     """No model within reach meets the tolerance; the message says why (exit status 1)."""
 
 
+class RunFailedError(SelectionError):
+    """A run the selection needed stopped before its end (its step budget used up, its step
+    collapsed): not a tolerance out of reach, so the CLI does not say "cannot meet the
+    tolerance" (exit status 1 all the same)."""
+
+
 @dataclass(frozen=True)
 class LeftOut:
     """A part of the physics not built, and why that was allowed.
