@@ -11,22 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from scene_text import PAPER_BEAM_AND_HUB
 
 import compare.scenes.parse as scene_parse
 from compare.cli import main
 from compare.errors import UsageError
 from compare.output.files import atomic_path, check_destinations, remove_stale, write_csv
 
-PAPER = """[beam]
-length = 10.0
-area = 7.3025e-5
-second_moment = 8.0265e-9
-density = 2653.8
-youngs_modulus = 6.9268e10
-[hub]
-radius = 1.0
-inertia = 500.0
-"""
+PAPER = PAPER_BEAM_AND_HUB
 FREQ = ["frequencies", "--method", "amm", "--model", "foam", "--count", "1", "--modes", "3"]
 CAMPBELL = ["campbell", "--method", "amm", "--count", "1", "--modes", "3", "--speeds",
             "0:1:2"]

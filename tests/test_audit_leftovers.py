@@ -11,6 +11,7 @@ import subprocess
 import sys
 
 import pytest
+from scene_text import PAPER_BEAM_AND_HUB
 
 from compare.cli import main
 
@@ -108,16 +109,7 @@ def test_a_scene_span_below_the_step_floor_is_refused(tmp_path, capsys, period, 
     assert not (tmp_path / "r").exists()
 
 
-_SCENE = """[beam]
-length = 10.0
-area = 7.3025e-5
-second_moment = 8.0265e-9
-density = 2653.8
-youngs_modulus = 6.9268e10
-[hub]
-radius = 1.0
-inertia = 500.0
-[[analysis]]
+_SCENE = PAPER_BEAM_AND_HUB + """[[analysis]]
 kind = "torque-slew"
 name = "short"
 peak_torque_n_m = 300.0

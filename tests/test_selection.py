@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from scene_text import PAPER_BEAM_AND_HUB
 
 import fem_beam
 from compare.cli.app import main
@@ -188,16 +189,7 @@ def test_an_explicit_coarse_mesh_critical_speed_is_estimated(elements):
     assert true / 2 <= answer.estimated_error <= 2 * true
 
 
-SMALL = """[beam]
-length = 10.0
-area = 7.3025e-5
-second_moment = 8.0265e-9
-density = 2653.8
-youngs_modulus = 6.9268e10
-[hub]
-radius = 1.0
-inertia = 500.0
-[[analysis]]
+SMALL = PAPER_BEAM_AND_HUB + """[[analysis]]
 kind = "frequencies"
 name = "f"
 speeds_rad_s = [0.0, 2.0]
