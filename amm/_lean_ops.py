@@ -15,10 +15,17 @@ source, before numba sees it, so that
 - ``+ - * /`` and the six comparisons are intrinsics that, for float64 and int64 operands,
   call numba's own lowering of the operator on the type its typing picks (anything else is
   resolved as numba resolves it);
-- two-argument ``min``/``max`` are numba's own code for them, without compiling the overload.
+- two-argument ``min``/``max`` are numba's own code for them, without compiling the overload;
+- ``x ** 2`` of a float is ``x * x`` (what numba's power computes), without compiling numba's
+  integer-power function.
 
 Measured (docs/guide/performance.md): 6.9 → 5.7 s of CPU for the cold start of every
 maneuver path, the samples of every path bit-identical, the speed per call unchanged.
+
+The intrinsics are typed through a template that reads its cache of signatures before
+numba refreshes its registries (:class:`_CachedTemplate`), and the functions compile through
+a pipeline without the passes they do not need (:func:`lean_pipeline`): together
+5.4 → 4.3 s for the same cold start, the machine code and the samples the same.
 
 What changes against numpy indexing, on purpose: no wraparound (``a[-1]`` would read before
 the array: the rewrite refuses a negative literal) and no bounds check even under
@@ -32,16 +39,22 @@ import ast
 import inspect
 import math
 import operator
+from types import MappingProxyType
 
 import numpy as np
+from numba.core import typed_passes as _typed
 from numba.core import types
+from numba.core import untyped_passes as _untyped
+from numba.core.compiler import CompilerBase
+from numba.core.compiler_machinery import PassManager
+from numba.core.extending import _Intrinsic
 from numba.core.imputils import impl_ret_borrowed
+from numba.core.typing.templates import _IntrinsicTemplate, infer, infer_global
 from numba.core.typing.templates import signature as signature_of
 from numba.cpython.builtins import do_minmax
-from numba.extending import intrinsic
 from numba.np.arrayobj import make_array, populate_array
 
-__all__ = ["lean_ops", "block", "blocks"]
+__all__ = ["lean_ops", "block", "blocks", "lean_pipeline", "intrinsic"]
 
 _MAX_DIMENSIONS = 4
 _ALIGN = 8  # float64 entries in 64 bytes
@@ -108,7 +121,61 @@ def _strided(context, builder, viewtype, pointer, shape, owner):
     return impl_ret_borrowed(context, builder, viewtype, view._getvalue())
 
 
-@intrinsic
+class _CachedTemplate(_IntrinsicTemplate):
+    """numba's template of an intrinsic, with its cache of typed signatures read first.
+
+    numba's own refreshes the target's registries of implementations before it looks in the
+    cache (for targets that borrow another's implementations), at every call site the
+    intrinsic is typed at: ~0.2 s of the cold start's ~0.6 s of typing, for the thousands
+    of subscripts and operators of the kernels. A new signature still goes through numba's
+    path, which registers its lowering; a lowering not found yet refreshes the registries
+    then (numba's ``BaseContext.get_function``)."""
+
+    def generic(self, args, kws):
+        signature = self._impl_cache.get((self.context, args, tuple(kws.items())))
+        return signature if signature is not None else super().generic(args, kws)
+
+
+class _LeanIntrinsic(_Intrinsic):
+    """``numba.extending.intrinsic``'s object, typed through :class:`_CachedTemplate`; called
+    from Python (``NUMBA_DISABLE_JIT=1``), its ``python`` equivalent if it has one."""
+
+    python = None
+
+    def __call__(self, *args, **kwargs):
+        if self.python is None:
+            return super().__call__(*args, **kwargs)
+        return self.python(*args, **kwargs)
+
+    def _register(self):
+        template = type(_CachedTemplate)(
+            f"_IntrinsicTemplate_{self._name}", (_CachedTemplate,),
+            dict(key=self, _definition_func=staticmethod(self._defn), _impl_cache={},
+                 _overload_cache={}, prefer_literal=self._prefer_literal,
+                 metadata=MappingProxyType(self._ctor_kwargs)))
+        infer(template)
+        infer_global(self, types.Function(template))
+
+
+def intrinsic(typer=None, *, python=None):
+    """``numba.extending.intrinsic`` (without its options), cheaper to type at each call site
+    (:class:`_CachedTemplate`); ``python``: what a call from Python does (by default it
+    raises, as numba's)."""
+    if typer is None:
+        return lambda typer: intrinsic(typer, python=python)
+    result = _LeanIntrinsic(typer.__name__, typer)
+    result.python = python
+    result._register()
+    return result
+
+
+def _python_block(buffer, layout, index, ndim):
+    start, *extents = (int(v) for v in layout[index])
+    shape = tuple(extents[:ndim])
+    return buffer[start:start + math.prod(shape)].reshape(shape)
+
+
+@intrinsic(python=_python_block)
 def block(typingctx, buffer, layout, index, ndim):
     """Block ``index`` of the 1-D C-contiguous ``buffer`` as a C-contiguous ``ndim``-D array
     (a view): ``layout[index]`` = (start, extent 0, extent 1, …), as :func:`blocks` lays
@@ -262,6 +329,45 @@ def _operator(op, name, comparison: bool):
     return _intrinsic(typer, ["left", "right"], name)
 
 
+def _square_typer(typingctx, value):
+    """``value ** 2``: for a float64 ``value * value``, what numba's power of a float by the
+    integer 2 computes (its loop multiplies 1.0 by value², exactly value²), without compiling
+    numba's integer-power function (a whole compile of its own, ~0.1 s of the first kernel
+    that squares); anything else resolved as numba resolves ``value ** 2``."""
+    two = types.literal(2)
+    if value == types.float64:
+        operands, result, key = (value, value), value, operator.mul
+    else:
+        signature = typingctx.resolve_function_type(operator.pow, (value, two), {})
+        if signature is None:
+            return None
+        operands, result = signature.args, signature.return_type
+        key = typingctx.resolve_value_type(operator.pow)
+
+    def codegen(context, builder, signature, args):
+        impl = context.get_function(key, signature_of(result, *operands))
+        value = context.cast(builder, args[0], signature.args[0], operands[0])
+        if key is operator.mul:
+            return impl(builder, [value, value])
+        exponent = context.get_constant_generic(builder, operands[1], 2)
+        return impl(builder, [value, exponent])
+
+    return result(value), codegen
+
+
+def _plain_typer(typingctx, value):
+    """A module constant as a plain value (an int as int64, not the literal type numba gives
+    a global): without SSA (:func:`lean_pipeline`) a variable assigned two global constants
+    (``status = STATUS_OK`` … ``status = STATUS_CHUNK``) would be two literal types, which
+    numba's typing refuses to unify (it locks a global's type)."""
+    result = types.unliteral(value)
+
+    def codegen(context, builder, signature, args):
+        return context.cast(builder, args[0], signature.args[0], signature.return_type)
+
+    return result(value), codegen
+
+
 _ARITHMETIC = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
                ast.Div: operator.truediv}
 _COMPARISONS = {ast.Lt: operator.lt, ast.LtE: operator.le, ast.Gt: operator.gt,
@@ -275,6 +381,8 @@ _ACCESS.update({f"_amm_set{k}": _setter(k) for k in range(1, _MAX_DIMENSIONS + 1
 # equal values and NaN kept), without compiling its overload of the builtins
 _ACCESS.update(_amm_min=_extremum(operator.lt, "min2"), _amm_max=_extremum(operator.gt, "max2"))
 _EXTREMA = {"min": "_amm_min", "max": "_amm_max"}
+_ACCESS.update(_amm_square=_intrinsic(_square_typer, ["value"], "square"),
+               _amm_plain=_intrinsic(_plain_typer, ["value"], "plain"))
 _ACCESS.update({name: _operator(op, name, comparison)
                 for name, op, comparison in _OPERATORS.values()})
 
@@ -284,10 +392,21 @@ class _Rewrite(ast.NodeTransformer):
     ``x * y`` → ``_amm_mul(x, y)``, ``x < y`` → ``_amm_lt(x, y)``, ``min(a, b)`` →
     ``_amm_min(a, b)``, ``a[i] += v`` → ``_amm_set1(a, i, _amm_add(_amm_get1(a, i), v))``
     and ``x += v`` → ``x = _amm_add(x, v)`` (what numba computes for a number),
-    ``a[i], b[j] = u, v`` → temporaries first, then the stores in order."""
+    ``a[i], b[j] = u, v`` → temporaries first, then the stores in order, ``x ** 2`` →
+    ``_amm_square(x)``; with ``constants`` (names of module constants, for a function
+    compiled without SSA), ``x = CONSTANT`` → ``x = _amm_plain(CONSTANT)``, also in either
+    branch of a conditional expression."""
 
-    def __init__(self):
+    def __init__(self, constants=frozenset()):
         self.temporaries = 0
+        self.constants = constants
+
+    def _plain(self, node):
+        if isinstance(node, ast.Name) and node.id in self.constants:
+            return self._call("_amm_plain", [node], node)
+        if isinstance(node, ast.IfExp):
+            node.body, node.orelse = self._plain(node.body), self._plain(node.orelse)
+        return node
 
     @staticmethod
     def _indices(node: ast.Subscript) -> list[ast.expr] | None:
@@ -312,6 +431,9 @@ class _Rewrite(ast.NodeTransformer):
         return ast.copy_location(ast.Call(self._name(name, ast.Load(), like), args, []), like)
 
     def _binary(self, kind, left, right, like):
+        if (isinstance(kind, ast.Pow) and isinstance(right, ast.Constant)
+                and type(right.value) is int and right.value == 2):
+            return self._call("_amm_square", [left], like)
         if type(kind) in _OPERATORS:
             return self._call(_OPERATORS[type(kind)][0], [left, right], like)
         return ast.copy_location(ast.BinOp(left, kind, right), like)
@@ -354,6 +476,8 @@ class _Rewrite(ast.NodeTransformer):
         if len(node.targets) != 1:
             return node
         (target,) = node.targets
+        if isinstance(target, ast.Name):
+            node.value = self._plain(node.value)
         if isinstance(target, ast.Subscript):
             return self._store(target, node.value, node) or node
         if (isinstance(target, ast.Tuple) and isinstance(node.value, ast.Tuple)
@@ -412,10 +536,12 @@ def _definitions(filename: str) -> dict:
 _PARSED: dict[str, dict] = {}
 
 
-def lean_ops(function):
+def lean_ops(function, ssa: bool = True):
     """``function`` with its subscripts and operators rewritten (module docstring), compiled
     from its own file and lines so that numba's cache and its error messages point there.
-    Without its source (a frozen install), ``function`` itself."""
+    Without its source (a frozen install), ``function`` itself. ``ssa=False``: for the
+    pipeline without SSA (:func:`lean_pipeline`), module constants assigned to a variable
+    are plain values."""
     filename = function.__code__.co_filename
     first = function.__code__.co_firstlineno
     try:
@@ -432,7 +558,14 @@ def lean_ops(function):
         return function
     definition.decorator_list = []
     # (every node the rewrite makes has its statement's location)
-    tree = _Rewrite().visit(ast.Module([definition], []))
+    constants = frozenset()
+    if not ssa:
+        local = {node.id for node in ast.walk(definition)
+                 if isinstance(node, ast.Name) and not isinstance(node.ctx, ast.Load)}
+        local.update(a.arg for a in definition.args.args)
+        constants = frozenset(name for name, value in function.__globals__.items()
+                              if name not in local and type(value) in (int, bool, float))
+    tree = _Rewrite(constants).visit(ast.Module([definition], []))
     namespace = dict(function.__globals__)
     namespace.update(_ACCESS)
     exec(compile(tree, filename, "exec"), namespace)
@@ -440,3 +573,63 @@ def lean_ops(function):
     rewritten.__qualname__ = function.__qualname__
     rewritten.__module__ = function.__module__
     return rewritten
+
+
+class _LeanCompiler(CompilerBase):
+    """numba's nopython pipeline without what the kernels do not use (see
+    :func:`lean_pipeline`)."""
+
+    ssa = True
+
+    def compile_extra(self, func):
+        # the source is rewritten here, when numba compiles: a start whose code comes from
+        # numba's cache neither parses the kernels' files nor rewrites them
+        return super().compile_extra(lean_ops(func, ssa=self.ssa))
+
+    def define_pipelines(self):
+        pm = PassManager("amm_lean")
+        pm.add_pass(_untyped.TranslateByteCode, "analyzing bytecode")
+        pm.add_pass(_untyped.FixupArgs, "fix up args")
+        pm.add_pass(_untyped.IRProcessing, "processing IR")
+        pm.add_pass(_untyped.InlineInlinables, "inline inlinable functions")
+        if self.ssa:
+            pm.add_pass(_untyped.ReconstructSSA, "ssa")
+        pm.add_pass(_typed.NopythonTypeInference, "nopython frontend")
+        if self.ssa:
+            pm.add_pass(_typed.PreLowerStripPhis, "remove phis nodes")
+        pm.add_pass(_typed.InlineOverloads, "inline overloaded functions")
+        pm.add_pass(_typed.NoPythonSupportedFeatureValidation, "validate features")
+        pm.add_pass(_typed.AnnotateTypes, "annotate types")
+        pm.add_pass(_typed.NativeLowering, "native lowering")
+        pm.add_pass(_typed.NoPythonBackend, "nopython mode backend")
+        pm.finalize()
+        return [pm]
+
+
+class _LeanCompilerWithoutSSA(_LeanCompiler):
+    ssa = False
+
+
+def lean_pipeline(ssa: bool = True) -> type:
+    """numba's nopython pipeline (a ``pipeline_class``) for a function compiled without
+    reference counting, less the passes for what such a function does not contain; it
+    rewrites the function (:func:`lean_ops`) when it compiles it, so a start that loads the
+    code from numba's cache does not.
+
+    Left out, with what they cost the cold start of every maneuver path (all compiled
+    functions together, docs/guide/performance.md): the closure inliner (no closures,
+    comprehensions or ``make_function`` here; it reruns numba's post-processor and a scope
+    fix-up over every block, 0.23 s) and the legalization that adds ``del`` statements
+    (they release references, and there are none to release: 0.12 s, and less to lower);
+    with ``ssa=False`` also numba's SSA reconstruction and the removal of its phi nodes
+    (0.35 + 0.13 s in all, the share of the SSA-free functions). Without SSA, numba's typing
+    gives a variable one type for all its assignments in different blocks (an int and a
+    float: a float), so ``ssa=False`` is for functions whose variables each keep one type;
+    one used as an index or a loop bound after a float was assigned to it fails to compile.
+    The kernels' machine code came out instruction for instruction the same (compared
+    function by function).
+
+    The rewrites (``no_rewrites``) and the passes for what the kernels do not use (``with``
+    contexts, ``literally``, ``literal_unroll``, dynamic raises, parfors) are off as in
+    numba's pipeline with these options."""
+    return _LeanCompiler if ssa else _LeanCompilerWithoutSSA

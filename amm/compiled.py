@@ -83,7 +83,7 @@ _Y, _STAGE, _NEW = 0, 1, 2   # rows of the state buffer: accepted state, stage, 
 _PY, _PNEW, _P5, _P3 = 0, 1, 2, 3
 
 
-@jit(nb.void(_MAT, _I, _MAT, _I, _MAT, _I, _I), refcounts=False, wrapper=False)
+@jit(nb.void(_MAT, _I, _MAT, _I, _MAT, _I, _I), refcounts=False, wrapper=False, ssa=False)
 def _to_assumed(src, row, dst, drow, phi, off, nb_):
     """dst[drow] = the state src[row] in assumed-mode coordinates: the first ``off`` entries
     (hub) as they are, then q2 = Φη and u2 = Φη̇. ``nb_ = 0``: the state already is."""
@@ -118,7 +118,7 @@ def workspace(n_state: int, system: tuple) -> tuple:
             np.zeros((3, n)), np.zeros((4, n)), np.zeros((2, n)), np.zeros((7, n)))
 
 
-@jit(_INTEGRATE_SIG, refcounts=False)
+@jit(_INTEGRATE_SIG, refcounts=False, ssa=False)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system,
               fixed_step, max_step, h_start, rejected_before, kernel, y_out, y_stop, arrays):
     """Integrate from ``t0`` towards ``t_end``; return samples at ``t_out`` (sorted, > t0

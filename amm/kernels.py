@@ -36,9 +36,8 @@ import llvmlite.binding as ll
 import numba as nb
 from numba.core import cgutils, types
 from numba.core import cpu as _cpu
-from numba.extending import intrinsic
 
-from ._lean_ops import lean_ops
+from ._lean_ops import intrinsic, lean_ops, lean_pipeline
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
@@ -66,7 +65,7 @@ from ._codes import (
 )
 
 
-def jit(signature, refcounts: bool = True, wrapper: bool = True):
+def jit(signature, refcounts: bool = True, wrapper: bool = True, ssa: bool = True):
     """``numba.njit`` as the maneuver kernels use it: eager (explicit signature), cached.
 
     ``error_model="numpy"``: a float division by zero gives inf/nan, which the integrator's
@@ -84,15 +83,20 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True):
     expressions, constant subscripts, prints, raises; their element subscripts are
     :mod:`amm._lean_ops`' already), and the passes cost ~0.15 s of a cold start. The
     function's subscripts and scalar operators are rewritten first
-    (:func:`amm._lean_ops.lean_ops`).
+    (:func:`amm._lean_ops.lean_ops`). Without reference counting, numba's pipeline is
+    compiled without the passes these functions do not need
+    (:func:`amm._lean_ops.lean_pipeline`); ``ssa=False`` drops numba's SSA form too, for a
+    function none of whose variables changes type.
     """
     options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,
                    no_cfunc_wrapper=True, no_rewrites=True)
-    if not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt"):
+    lean = not refcounts and hasattr(_cpu.CPUTargetOptions, "_nrt")
+    if lean:
         options["_nrt"] = False
+        options["pipeline_class"] = lean_pipeline(ssa)
     compile_ = nb.njit(signature, **options)
-    if nb.config.DISABLE_JIT:
-        return compile_
+    if nb.config.DISABLE_JIT or lean:
+        return compile_  # (the lean pipeline rewrites the function when it compiles it)
     return lambda function: compile_(lean_ops(function))
 
 
@@ -190,7 +194,9 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
         wf, tf = p0, p1
         if t <= tf:
             arg = 2.0 * math.pi * t / tf
-            theta = wf * t * t / (2.0 * tf) + wf * tf / (4.0 * math.pi**2) * (math.cos(arg) - 1.0)
+            # (π·π: what numba's power of π by 2 computes, without compiling its power)
+            theta = (wf * t * t / (2.0 * tf)
+                     + wf * tf / (4.0 * math.pi * math.pi) * (math.cos(arg) - 1.0))
             rate = wf * t / tf - wf / (2.0 * math.pi) * math.sin(arg)
             return theta, rate, wf / tf * (1.0 - math.cos(arg))
         return wf * tf / 2.0 + wf * (t - tf), wf, 0.0
@@ -202,7 +208,7 @@ def hub_motion(kind: int, p0: float, p1: float, t: float):
 
 
 
-@jit(RHS_SIG, refcounts=False, wrapper=False)
+@jit(RHS_SIG, refcounts=False, wrapper=False, ssa=False)
 def _simplified(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """ops = (M2⁻¹G, M2⁻¹K2, G), vecs = (c2 = M2⁻¹V2ᵀ, K2 c2); G = M2 − cD."""
     free, n = ints[I_FREE] != 0, ints[I_N]
@@ -249,7 +255,7 @@ def _simplified(t, ys, yr, out, row, ints, reals, ops, vecs, work):
         out[row, u0 + i] = work[0, i] - vecs[0, i] * accel
 
 
-@jit(RHS_SIG, refcounts=False, wrapper=False)
+@jit(RHS_SIG, refcounts=False, wrapper=False, ssa=False)
 def _full(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """ops = (G, M1, M1⁻¹R, M1⁻¹K1, M2⁻¹G, M2⁻¹K2, M2⁻¹Rᵀ, R, Rᵀ); vecs = (c2, M1⁻¹V1ᵀ, V1, V2)."""
     free, n = ints[I_FREE] != 0, ints[I_N]
@@ -330,7 +336,7 @@ def _full(t, ys, yr, out, row, ints, reals, ops, vecs, work):
         out[row, u0 + i] = work[5, i] - work[8, i] * accel
 
 
-@jit(RHS_SIG, refcounts=False, wrapper=False)
+@jit(RHS_SIG, refcounts=False, wrapper=False, ssa=False)
 def _quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """q1 = θ̇² Φ diag(1/(λ − θ̇²)) ΦᵀV1ᵀ (the centrifugal stretch), u1 = 0.
 
@@ -400,7 +406,7 @@ def _quasi_static(t, ys, yr, out, row, ints, reals, ops, vecs, work):
         out[row, u0 + i] = work[1, i] - work[3, i] * accel
 
 
-@jit(RHS_SIG, refcounts=False, wrapper=False)
+@jit(RHS_SIG, refcounts=False, wrapper=False, ssa=False)
 def _modal(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """The simplified model in clamped-mode coordinates, the k lowest modes integrated and the
     nh above them held quasi-static (nh = 0: VARIANT_MODAL; nh > 0: VARIANT_RESIDUAL).
@@ -480,7 +486,7 @@ _call_full = by_symbol(_full, "amm.kernels._full")
 _call_quasi_static = by_symbol(_quasi_static, "amm.kernels._quasi_static")
 
 
-@jit(RHS_SIG, refcounts=False)
+@jit(RHS_SIG, refcounts=False, ssa=False)
 def rhs(t, ys, yr, out, row, ints, reals, ops, vecs, work):
     """State derivative ``out[row] = f(t, ys[yr])``; ``work`` is (WORK_ROWS, n) scratch.
 
@@ -534,6 +540,24 @@ def rhs_address() -> int:
     """Where the compiled :func:`rhs` starts in this process (numba's calling convention), for
     :func:`call_rhs`: the integrators' ``kernel`` argument (they call the variant's own entry,
     :func:`variant_entry`, which :func:`rhs` dispatches to). Valid for the life of the process
-    only: ask again in each process, never store it with a system."""
+    only: ask again in each process, never store it with a system. 0 under
+    ``NUMBA_DISABLE_JIT=1``, where nothing is compiled (the integrators do not use it)."""
+    if nb.config.DISABLE_JIT:
+        return 0
     result = rhs.overloads[rhs.signatures[0]]
     return result.library.get_pointer_to_function(result.fndesc.llvm_func_name)
+
+
+if nb.config.DISABLE_JIT:
+    # NUMBA_DISABLE_JIT=1 (stepping through the kernels in Python): an intrinsic is not
+    # callable from Python, so the integrators get the variant's Python function as its
+    # "address" and call it
+    _PYTHON_ENTRIES = {VARIANT_MODAL: _modal, VARIANT_RESIDUAL: _modal,
+                       VARIANT_SIMPLIFIED: _simplified, VARIANT_FULL: _full,
+                       VARIANT_QUASI_STATIC: _quasi_static}
+
+    def variant_entry(variant):  # noqa: F811
+        return _PYTHON_ENTRIES.get(int(variant), rhs)
+
+    def call_rhs(address, t, ys, yr, out, row, ints, reals, ops, vecs, work):  # noqa: F811
+        address(t, ys, yr, out, row, ints, reals, ops, vecs, work)
