@@ -37,7 +37,8 @@ import numba as nb
 from numba.core import cgutils, types
 from numba.core import cpu as _cpu
 
-from ._lean_ops import intrinsic, lean_ops, lean_pipeline
+from ._lean_ops import lean_ops
+from ._lean_pipeline import intrinsic, lean_pipeline
 
 __all__ = ["hub_motion", "rhs", "PROFILE_SPIN_UP", "PROFILE_TORQUE", "VARIANT_SIMPLIFIED",
            "VARIANT_FULL", "VARIANT_QUASI_STATIC", "VARIANT_RESIDUAL", "VARIANT_MODAL",
@@ -85,7 +86,7 @@ def jit(signature, refcounts: bool = True, wrapper: bool = True, ssa: bool = Tru
     function's subscripts and scalar operators are rewritten first
     (:func:`amm._lean_ops.lean_ops`). Without reference counting, numba's pipeline is
     compiled without the passes these functions do not need
-    (:func:`amm._lean_ops.lean_pipeline`); ``ssa=False`` drops numba's SSA form too, for a
+    (:func:`amm._lean_pipeline.lean_pipeline`); ``ssa=False`` drops numba's SSA form too, for a
     function none of whose variables changes type.
     """
     options = dict(cache=True, error_model="numpy", no_cpython_wrapper=not wrapper,

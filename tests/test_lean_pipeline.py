@@ -14,7 +14,8 @@ import pytest
 from numba.core.errors import TypingError
 
 from amm import compiled, kernels
-from amm._lean_ops import lean_ops, lean_pipeline
+from amm._lean_ops import lean_ops
+from amm._lean_pipeline import lean_pipeline
 
 _FIRST, _SECOND = 3, 7  # module constants: numba types a global int as its literal
 
