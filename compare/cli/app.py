@@ -19,7 +19,7 @@ from collections.abc import Iterator, Sequence
 
 import numpy as np
 
-from compare.cli import maneuvers, plant, run, spectral, studies, sweep
+from compare.cli import maneuvers, modes, plant, run, spectral, studies, sweep
 from compare.cli.common import (
     EXIT_FAILURE,
     EXIT_INTERRUPT,
@@ -67,7 +67,7 @@ def build_parser() -> Parser:
     parser = Parser(prog="flexsat", description="Dynamic stiffening of rotating flexible beams.")
     parser.add_argument("--version", action=_Version)
     sub = parser.add_subparsers(dest="command", required=True, parser_class=Parser)
-    for module in (spectral, maneuvers, studies, plant, sweep, run):
+    for module in (spectral, modes, maneuvers, studies, plant, sweep, run):
         module.register(sub)
     return parser
 

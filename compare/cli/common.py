@@ -1,4 +1,5 @@
-"""What every ``flexsat`` command shares: the refusal type, the parser class, scene lookup.
+"""What every ``flexsat`` command shares: the refusal type, the parser class, scene lookup,
+and the spectral commands' options and accuracy line.
 
 Importing this module is cheap (no numerical package): the parser and ``--help`` never pay
 for scipy, scikit-fem, numba or matplotlib.
@@ -14,10 +15,11 @@ import sys
 from compare.errors import NumericalFailure, UsageError
 
 __all__ = ["EXIT_FAILURE", "EXIT_USAGE", "EXIT_INTERRUPT", "EXIT_INTERRUPTED", "UsageError",
-           "NumericalFailure", "RunFailure",
+           "NumericalFailure", "RunFailure", "MODELS",
            "Parser", "scene_of", "only_for", "default", "check_size", "real", "MAX_MODES",
            "MAX_FE_COUNT", "MAX_POINTS", "MAX_SAMPLES", "check_route_sizes", "check_amm_count",
-           "full_option"]
+           "full_option", "checked_rtol", "rtol_option", "spin_checked", "accuracy_line",
+           "advice"]
 
 EXIT_FAILURE = 1  # a computation that failed numerically (not a refused request)
 EXIT_USAGE = 2
@@ -76,6 +78,9 @@ def integer(text: str) -> int:
     except ValueError:
         raise argparse.ArgumentTypeError(f"must be an integer, got {text!r}") from None
 
+
+MODELS = ["natural", "tlam", "foam"]
+"""The spin models a spectral command takes (``--model``)."""
 
 # What the machine can do: each bound is where the run would exhaust memory (samples,
 # points) or the size where the route stops being verified (elements, modes, count).
@@ -191,3 +196,68 @@ def check_amm_count(count: int, explicit_modes: bool, flag: str = "--count") -> 
                          f"chosen (at most n = {SELECTED_MODES}); for more give --modes N "
                          f"(up to {EXPLICIT_MODES}), got {count}")
     check_size(flag, count, 1, 2 * EXPLICIT_MODES)
+
+
+def checked_rtol(args: argparse.Namespace) -> float | None:
+    """``--rtol`` checked against the range the selector can deliver."""
+    from compare.scenes.parse import RTOL_RANGE
+
+    low, high = RTOL_RANGE
+    if args.rtol is not None and not low <= args.rtol <= high:
+        raise UsageError(f"flexsat: error: --rtol must be in [{low:g}, {high:g}], "
+                         f"got {args.rtol!r}")
+    return args.rtol
+
+
+def rtol_option(parser: argparse.ArgumentParser) -> None:
+    """``--rtol``, the tolerance the selection chooses the model for."""
+    parser.add_argument("--rtol", type=real, metavar="R",
+                        help="relative tolerance the chosen model must meet (default 1e-6); "
+                        "explicit --modes/--elements win and are still estimated")
+
+
+def spin_checked(args: argparse.Namespace, omega: float, flag: str):
+    """The scene, after refusing a spin beyond what the beam's scales allow."""
+    from compare.scenes.scales import check_spin
+
+    scene = scene_of(args)
+    check_spin(scene, omega, flag)
+    return scene
+
+
+def accuracy_line(payload: dict) -> str:
+    """The line under a spectral answer: its estimated error against the tolerance, the
+    model chosen or given, why the axial field was included, and what a missed budget needs."""
+    record = payload["model_record"]
+    left = [x for x in record["left_out"] if x["effect"] is not None]
+    extra = "".join(f", {x['what']} left out ({x['effect']:.1e})" for x in left)
+    line = (f"estimated error {payload['estimated_error']:.1e} ({payload['error_units']}, "
+            f"tolerance {payload['tolerance']:.1e}{extra}); "
+            f"{'explicit' if record['explicit'] else 'chosen'} model {record['route']} "
+            f"{'n' if record['route'] == 'amm' else 'NE'} = "
+            f"{record.get('n', record.get('NE'))}")
+    # the user did not ask for the full model: say why it was built
+    line += "".join(f"\n{note}" for note in record["notes"]
+                    if note.startswith("axial field included"))
+    if not payload["met"]:
+        unmeasured = [k for k, v in payload["error_budget"].items() if v is None]
+        total, tolerance = payload["total_estimated_error"], payload["tolerance"]
+        if total is not None and total <= tolerance and unmeasured:
+            line += (f"\nNOT MET: {', '.join(unmeasured)} not measured (the rest totals "
+                     f"{total:.1e} <= {tolerance:.1e})")
+        else:
+            line += (f"\nNOT MET: total estimated error {total:.1e} > {tolerance:.1e}"
+                     + advice(payload["error_budget"], record["explicit"], record["route"]))
+    return line
+
+
+def advice(budget: dict, explicit: bool, route: str) -> str:
+    """What to change, for the largest part of a missed error budget ('' when unknown)."""
+    parts = {k: v for k, v in budget.items() if v is not None}
+    largest = max(parts, key=parts.get) if parts else None
+    if largest == "axial_field":
+        return " (the simplified model leaves out the axial field: drop --simplified)"
+    if largest == "discretization" and explicit:
+        flag = "--modes" if route == "amm" else "--elements"
+        return f" (too coarse a model: drop {flag} and the tolerance chooses it, or give more)"
+    return ""

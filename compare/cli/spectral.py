@@ -1,4 +1,4 @@
-"""``flexsat frequencies``, ``critical-speed``, ``campbell`` and ``modes``: spectra at spin."""
+"""``flexsat frequencies``, ``critical-speed`` and ``campbell``: spectra at spin."""
 
 from __future__ import annotations
 
@@ -7,21 +7,25 @@ import argparse
 from compare.cli.common import (
     MAX_FE_COUNT,
     MAX_POINTS,
+    MODELS,
     UsageError,
+    accuracy_line,
+    advice,
     amm_options,
     check_route_sizes,
     check_size,
+    checked_rtol,
     full_option,
     integer,
     only_for,
     real,
     route_options,
+    rtol_option,
     scene_of,
+    spin_checked,
 )
 
 __all__ = ["register"]
-
-_MODELS = ["natural", "tlam", "foam"]
 
 
 def _title(payload: dict) -> str:
@@ -36,26 +40,6 @@ def _title(payload: dict) -> str:
             f"omega = {payload['omega_rad_s']:g} rad/s  ({detail})")
 
 
-def _rtol(args: argparse.Namespace) -> float | None:
-    """``--rtol`` checked against the range the selector can deliver."""
-    from compare.scenes.parse import RTOL_RANGE
-
-    low, high = RTOL_RANGE
-    if args.rtol is not None and not low <= args.rtol <= high:
-        raise UsageError(f"flexsat: error: --rtol must be in [{low:g}, {high:g}], "
-                         f"got {args.rtol!r}")
-    return args.rtol
-
-
-def _spin_checked(args: argparse.Namespace, omega: float, flag: str):
-    """The scene, after refusing a spin beyond what the beam's scales allow."""
-    from compare.scenes.scales import check_spin
-
-    scene = scene_of(args)
-    check_spin(scene, omega, flag)
-    return scene
-
-
 def _frequencies(args: argparse.Namespace) -> str:
     from compare.output.files import frequency_table, to_json
     from compare.selection import commands
@@ -64,49 +48,13 @@ def _frequencies(args: argparse.Namespace) -> str:
     only_for(args, "fe", {"--elements": args.elements})
     check_route_sizes(args)
     payload = commands.frequencies_payload(
-        _spin_checked(args, args.omega, "--omega"), args.method, args.plane, args.model,
+        spin_checked(args, args.omega, "--omega"), args.method, args.plane, args.model,
         args.omega, args.count,
-        rtol=_rtol(args), modes=args.modes, elements=args.elements, hub=args.hub,
+        rtol=checked_rtol(args), modes=args.modes, elements=args.elements, hub=args.hub,
         full=args.full)
     if args.json:
         return to_json(payload)
-    return frequency_table(payload, _title) + "\n" + _accuracy_line(payload)
-
-
-def _accuracy_line(payload: dict) -> str:
-    record = payload["model_record"]
-    left = [x for x in record["left_out"] if x["effect"] is not None]
-    extra = "".join(f", {x['what']} left out ({x['effect']:.1e})" for x in left)
-    line = (f"estimated error {payload['estimated_error']:.1e} ({payload['error_units']}, "
-            f"tolerance {payload['tolerance']:.1e}{extra}); "
-            f"{'explicit' if record['explicit'] else 'chosen'} model {record['route']} "
-            f"{'n' if record['route'] == 'amm' else 'NE'} = "
-            f"{record.get('n', record.get('NE'))}")
-    # the user did not ask for the full model: say why it was built
-    line += "".join(f"\n{note}" for note in record["notes"]
-                    if note.startswith("axial field included"))
-    if not payload["met"]:
-        unmeasured = [k for k, v in payload["error_budget"].items() if v is None]
-        total, tolerance = payload["total_estimated_error"], payload["tolerance"]
-        if total is not None and total <= tolerance and unmeasured:
-            line += (f"\nNOT MET: {', '.join(unmeasured)} not measured (the rest totals "
-                     f"{total:.1e} <= {tolerance:.1e})")
-        else:
-            line += (f"\nNOT MET: total estimated error {total:.1e} > {tolerance:.1e}"
-                     + _advice(payload["error_budget"], record["explicit"], record["route"]))
-    return line
-
-
-def _advice(budget: dict, explicit: bool, route: str) -> str:
-    """What to change, for the largest part of a missed error budget ('' when unknown)."""
-    parts = {k: v for k, v in budget.items() if v is not None}
-    largest = max(parts, key=parts.get) if parts else None
-    if largest == "axial_field":
-        return " (the simplified model leaves out the axial field: drop --simplified)"
-    if largest == "discretization" and explicit:
-        flag = "--modes" if route == "amm" else "--elements"
-        return f" (too coarse a model: drop {flag} and the tolerance chooses it, or give more)"
-    return ""
+    return frequency_table(payload, _title) + "\n" + accuracy_line(payload)
 
 
 def _critical(args: argparse.Namespace) -> str:
@@ -120,7 +68,7 @@ def _critical(args: argparse.Namespace) -> str:
         raise UsageError("flexsat: error: --method amm computes the tlam critical speed "
                          f"only, got --model {args.model}")
     payload = commands.critical_speed_payload(
-        scene_of(args), args.method, args.plane, args.model, rtol=_rtol(args),
+        scene_of(args), args.method, args.plane, args.model, rtol=checked_rtol(args),
         modes=args.modes, elements=args.elements, full=args.full)
     if args.json:
         return to_json(payload)
@@ -130,7 +78,7 @@ def _critical(args: argparse.Namespace) -> str:
                 "the lowest omega^2 stays positive at every spin speed")
     model = f"{args.model} full" if args.full else args.model
     return (f"{model} critical speed (plane {plane}, {args.method}): {speed:.12g} rad/s"
-            f"\n{_accuracy_line(payload)}")
+            f"\n{accuracy_line(payload)}")
 
 
 def _campbell_speeds(args: argparse.Namespace):
@@ -197,7 +145,7 @@ def _campbell(args: argparse.Namespace) -> str:
     speeds = _campbell_speeds(args)
     if speeds.size > MAX_POINTS:
         raise UsageError(f"--speeds gives {speeds.size} speeds, more than {MAX_POINTS}")
-    _spin_checked(args, float(np.max(np.abs(speeds))), "the highest campbell speed")
+    spin_checked(args, float(np.max(np.abs(speeds))), "the highest campbell speed")
     orders = _orders(args.per_rev)
     if args.count < 1:
         raise UsageError(f"flexsat: error: count must be an integer >= 1, got {args.count}")
@@ -211,7 +159,7 @@ def _campbell(args: argparse.Namespace) -> str:
         def choose(modes):
             return commands.campbell_model(
                 scene_of(args), method, args.plane, args.model,
-                [float(speeds.min()), float(speeds.max())], args.count, _rtol(args),
+                [float(speeds.min()), float(speeds.max())], args.count, checked_rtol(args),
                 modes=modes, elements=args.elements if method == "fe" else None,
                 full=full)
 
@@ -264,7 +212,7 @@ def _campbell(args: argparse.Namespace) -> str:
                      + ("" if answer.met else " NOT MET" + (
                          " (no assumed-mode basis reaches the tolerance over this sweep, so "
                          "the paper's n = 5 is drawn: --method fe)" if method in fallback
-                         else _advice({"discretization": answer.estimated_error,
+                         else advice({"discretization": answer.estimated_error,
                                        **answer.budget},
                                       answer.model.explicit, answer.model.route))))
         lines += [f"{method} {note}" for note in answer.model.notes
@@ -397,126 +345,15 @@ def _crossing_error(crossing, model_error: float | None) -> str:
     return text
 
 
-def _modes(args: argparse.Namespace) -> str:
-    from compare.output.files import atomic_path, check_destinations
-    from compare.routes import fe_payloads
-    from compare.scenes.beam_scene import fe_beam
-
-    check_destinations({"--vtu": args.vtu})
-    check_route_sizes(args)
-    scene = _spin_checked(args, args.omega, "--omega")
-    beam = fe_beam(scene, args.plane)
-    if not str(args.vtu).endswith(".vtu"):
-        raise UsageError(f"--vtu must name a .vtu file, got {str(args.vtu)!r}")
-    # the mesh the tolerance chooses (or the one given), with the estimate of its frequencies
-    spectrum, solved = _modes_spectrum(args, scene)
-    full = spectrum["model_record"]["full"]
-    with atomic_path(args.vtu) as tmp:
-        payload = fe_payloads.write_modes(tmp, beam, args.omega, args.model, args.count,
-                                          spectrum["model_record"]["NE"], full=full,
-                                          result=solved)
-        # the message is built before the file is renamed into place: a failure here leaves
-        # no file behind
-        model = f"{args.model} full-model" if full else args.model
-        text = (f"wrote {payload['count']} {model} mode shapes at {args.omega:g} rad/s to "
-                f"{args.vtu}: {_mode_list(spectrum)}\n{_accuracy_line(spectrum)}\n"
-                f"{_shape_line(payload, spectrum['tolerance'], spectrum['met'])}")
-    return text
-
-
-def _modes_spectrum(args: argparse.Namespace, scene):
-    """``frequencies --method fe --json`` of the request and the selector's own solve of the
-    chosen mesh (None when it made several), so the shapes are not solved again."""
-    from compare.routes import fe_payloads
-    from compare.scenes.beam_scene import fe_beam
-    from compare.scenes.case import DEFAULT_RTOL
-    from compare.selection.commands import accuracy_fields
-    from compare.selection.spectral import select_spectrum
-
-    plane = args.plane or scene.plane
-    answer = select_spectrum(scene, plane, "prescribed", args.model, [args.omega], args.count,
-                             _rtol(args) or DEFAULT_RTOL, route="fe", elements=args.elements,
-                             full=args.full)
-    solved = answer.results[0] if len(answer.results) == 1 else None
-    payload = fe_payloads.frequencies_payload(fe_beam(scene, plane), args.model, args.omega,
-                                              args.count, answer.model.size,
-                                              full=answer.model.full, result=solved)
-    return payload | accuracy_fields(answer), solved
-
-
-def _shape_line(payload: dict, tolerance: float, frequencies_met: bool) -> str:
-    """The largest shape estimate (which field), and whether the shapes meet the tolerance.
-
-    An estimate is good to its measured band (estimate/true 1.4–2.1, docs/guide/commands.md),
-    so it is printed with the digits a relative accuracy of 1 needs (two).
-    """
-    from compare.output.digits import significant_digits
-
-    largest = payload["largest_shape_error"]
-    if largest is None:
-        return "shape error: no shapes written"
-    d = significant_digits(1.0, minimum=2)
-    if largest["error"] is None:
-        return (f"shape error of {largest['field']} not estimated: {largest['note']}; the "
-                f"shapes are written but their accuracy is unknown")
-    line = (f"shape error <= {largest['error']:.{d - 1}e} (max-norm, relative to each "
-            f"field's largest displacement; largest: {largest['field']}, checked on NE = "
-            f"{' and '.join(str(n) for n in payload['shape_check_elements'])})")
-    if largest["error"] > tolerance:
-        line += (f"\nSHAPES NOT MET: {largest['field']} estimated {largest['error']:.{d - 1}e}"
-                 f" > {tolerance:.1e}")
-        if largest["roundoff"] >= largest["error"] / 2:
-            line += (" (round-off of the solve: the field is a small part of its mode, and "
-                     "a finer mesh only raises it)")
-        else:
-            suggested = _elements_for(payload["elements"], largest["error"], tolerance)
-            line += (" (the shapes converge more slowly than the frequencies)" if
-                     frequencies_met else "") + f"; --elements {suggested} should meet it"
-    return line
-
-
-def _elements_for(elements: int, error: float, tolerance: float) -> int:
-    """The mesh (a multiple of 4) on which an h⁴ error ``error`` on ``elements`` elements
-    falls to half of ``tolerance``."""
-    import math
-
-    return 4 * math.ceil(elements * (2 * error / tolerance) ** 0.25 / 4)
-
-
-def _mode_list(spectrum: dict) -> str:
-    """Each mode's frequency, or its instability and growth rate (past a critical speed), with
-    the digits the tolerance needs (printed to 6, a frequency met at 1e-8 read 1.7e-6 off)."""
-    from compare.output.digits import significant_digits
-
-    d = significant_digits(spectrum.get("tolerance"))
-    items = []
-    for f, kind, growth, flutter in zip(spectrum["frequencies_hz"], spectrum["instability"],
-                                        spectrum["growth_rate_1_s"],
-                                        spectrum["flutter_frequency_hz"], strict=True):
-        if f is not None:
-            items.append(f"{f:.{d}g} Hz")
-        elif kind == "flutter":
-            items.append(f"flutter at {flutter:.{d}g} Hz (growth rate {growth:.{d}g} 1/s)")
-        else:
-            items.append(f"divergence (growth rate {growth:.{d}g} 1/s)")
-    return ", ".join(items)
-
-
-def _rtol_option(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--rtol", type=real, metavar="R",
-                        help="relative tolerance the chosen model must meet (default 1e-6); "
-                        "explicit --modes/--elements win and are still estimated")
-
-
 def register(sub: argparse._SubParsersAction) -> None:
-    """Add the four spectral commands to the ``flexsat`` sub-parsers."""
+    """Add the three spectral commands to the ``flexsat`` sub-parsers."""
     p = sub.add_parser("frequencies", help="lowest frequencies at a spin speed")
     route_options(p, methods=("fe", "amm"))
     amm_options(p, hub=True)
-    p.add_argument("--model", choices=_MODELS, required=True)
+    p.add_argument("--model", choices=MODELS, required=True)
     p.add_argument("--omega", type=real, default=0.0, metavar="W", help="spin speed (rad/s)")
     p.add_argument("--count", type=integer, default=5, metavar="K", help="number of modes")
-    _rtol_option(p)
+    rtol_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_frequencies)
 
@@ -525,8 +362,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     amm_options(p, hub=False)
     # the axial field does not move the critical speed: nothing to measure
     full_option(p, measured=False)
-    p.add_argument("--model", choices=_MODELS, default="tlam")
-    _rtol_option(p)
+    p.add_argument("--model", choices=MODELS, default="tlam")
+    rtol_option(p)
     p.add_argument("--json", action="store_true", help="print JSON")
     p.set_defaults(run=_critical)
 
@@ -535,7 +372,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     route_options(p, methods=("fe", "amm"))
     amm_options(p, hub=False)
     full_option(p, "both routes")
-    p.add_argument("--model", choices=_MODELS, default="foam")
+    p.add_argument("--model", choices=MODELS, default="foam")
     p.add_argument("--speeds", metavar="SPEC",
                    help="speeds as START:STOP:POINTS or a comma-separated list (see --unit)")
     p.add_argument("--omega-max", type=real, metavar="W",
@@ -545,7 +382,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--unit", choices=["rad/s", "rpm"], default="rad/s",
                    help="unit of the speeds given and of the plot axis (default rad/s)")
     p.add_argument("--count", type=integer, default=5, metavar="K")
-    _rtol_option(p)
+    rtol_option(p)
     p.add_argument("--compare", action="store_true",
                    help="also run the other route and draw both (legend names mode and route)")
     p.add_argument("--per-rev", metavar="LIST",
@@ -555,13 +392,3 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--csv", metavar="FILE", help="write the tracked sweep as CSV")
     p.add_argument("--plot", metavar="FILE.png", help="write the Campbell diagram")
     p.set_defaults(run=_campbell)
-
-    p = sub.add_parser("modes", help="write mode shapes to a VTU file (ParaView)")
-    route_options(p)
-    p.add_argument("--model", choices=_MODELS, default="foam")
-    p.add_argument("--omega", type=real, default=0.0, metavar="W")
-    p.add_argument("--count", type=integer, default=5, metavar="K")
-    p.add_argument("--vtu", required=True, metavar="FILE.vtu")
-    full_option(p)
-    _rtol_option(p)
-    p.set_defaults(run=_modes)
