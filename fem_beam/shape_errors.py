@@ -8,7 +8,8 @@ than two elements per mode, or NE is not a multiple of 4), normalized as the wri
 normalizes (mass-normalized, tip >= 0; a complex mode's phase turned so that the same tip
 displacement the answer's phase was taken from is real and positive), compared at the
 shared nodes in the max norm of the nodal displacement vector, relative to the field's own
-largest displacement.
+largest displacement. A check solve the caller already has (``solved``: the mesh selector's
+Richardson checks are the same request on the same meshes) is used rather than repeated.
 
 With ``f_h − f* ≈ C h^p``, the gaps d₁ (answer to the nearer check) and d₂ (between the
 checks) give the observed order p = log₂(d₂/d₁) (coarse checks; log₂(d₁/d₂) for finer ones)
@@ -254,7 +255,8 @@ def _degenerate(fine: np.ndarray, checks: list[np.ndarray], beyond: np.ndarray,
 
 
 def mode_shapes(beam: Beam, omega_rad_s: float, model: str, count: int, elements: int,
-                full: bool = False, result=None, estimate: bool = True) -> ModeShapes:
+                full: bool = False, result=None, estimate: bool = True,
+                solved: tuple = ()) -> ModeShapes:
     """The fields of ``flexsat modes`` on ``elements`` elements, each with its estimate.
 
     Parameters
@@ -275,6 +277,11 @@ def mode_shapes(beam: Beam, omega_rad_s: float, model: str, count: int, elements
         The solve of exactly this request when the caller has it (not solved again).
     estimate : bool
         False: the fields only (no check solves).
+    solved : sequence of FrequencyResult or FullFrequencyResult
+        Solves of this request (beam, speed, model, count, model kind) on other meshes that
+        the caller has, such as the mesh selector's Richardson checks: a check mesh among
+        them is not solved again (the same call, so the same estimate). One for another
+        request raises ValueError.
 
     Returns
     -------
@@ -302,7 +309,9 @@ def mode_shapes(beam: Beam, omega_rad_s: float, model: str, count: int, elements
     # the checks solve exactly the answer's count: the full model's iterative solve converges
     # its vectors differently with one mode more (1.6e-8 on the stubby beam's axial mode,
     # where the mesh changes it by 5e-10), which would read as a gap
-    checks = [_solve(beam, omega_rad_s, model, count, ne, full) for ne in meshes]
+    given = _given_checks(solved, beam, omega_rad_s, model, count, full)
+    checks = [given[ne] if ne in given else _solve(beam, omega_rad_s, model, count, ne, full)
+              for ne in meshes]
     # the distance from the highest mode to the next one: its eigenvalue only, from the
     # cheapest mesh (eigenvalues are far more accurate than vectors)
     beyond = _spectrum(_solve(beam, omega_rad_s, model, count + 1, min(elements, *meshes),
@@ -311,6 +320,25 @@ def mode_shapes(beam: Beam, omega_rad_s: float, model: str, count: int, elements
         tip[ne] = tip_load_deflection(assemble(beam, ne), omega_rad_s, model, 1.0)[0::2]
     estimates = _estimates(beam, result, checks, tip, full, meshes, beyond)
     return ModeShapes(result, transverse, axial, estimates, meshes)
+
+
+def _given_checks(solved, beam: Beam, omega_rad_s: float, model: str, count: int,
+                  full: bool) -> dict:
+    """The caller's solves by mesh, each checked to be of this request: a solve of another
+    speed, model, count or model kind would give a wrong estimate, not a slower one."""
+    kind = FullFrequencyResult if full else FrequencyResult
+    given = {}
+    for r in solved:
+        if not (isinstance(r, kind) and r.omega_rad_s == float(omega_rad_s)
+                and r.model == model and r.plane == beam.plane and r.count == count
+                and getattr(r, "axial_force", "inextensible") == "inextensible"
+                and abs(r.node_x_m[-1] - beam.length) <= 1e-12 * beam.length):
+            raise ValueError(f"a given check solve ({type(r).__name__} on {r.elements} "
+                             f"elements) is not of this request ({model}, omega = "
+                             f"{omega_rad_s:g} rad/s, {count} modes, "
+                             f"{'full' if full else 'simplified'} model)")
+        given[r.elements] = r
+    return given
 
 
 def _estimates(beam: Beam, result, checks, tip: dict, full: bool, meshes,

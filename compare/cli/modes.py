@@ -33,12 +33,12 @@ def _modes(args: argparse.Namespace) -> str:
     if not str(args.vtu).endswith(".vtu"):
         raise UsageError(f"--vtu must name a .vtu file, got {str(args.vtu)!r}")
     # the mesh the tolerance chooses (or the one given), with the estimate of its frequencies
-    spectrum, solved = _modes_spectrum(args, scene)
+    spectrum, solved, others = _modes_spectrum(args, scene)
     full = spectrum["model_record"]["full"]
     with atomic_path(args.vtu) as tmp:
         payload = fe_payloads.write_modes(tmp, beam, args.omega, args.model, args.count,
                                           spectrum["model_record"]["NE"], full=full,
-                                          result=solved)
+                                          result=solved, solved=others)
         # the message is built before the file is renamed into place: a failure here leaves
         # no file behind
         model = f"{args.model} full-model" if full else args.model
@@ -49,8 +49,9 @@ def _modes(args: argparse.Namespace) -> str:
 
 
 def _modes_spectrum(args: argparse.Namespace, scene):
-    """``frequencies --method fe --json`` of the request and the selector's own solve of the
-    chosen mesh (None when it made several), so the shapes are not solved again."""
+    """``frequencies --method fe --json`` of the request, the selector's own solve of the
+    chosen mesh (None when it made several) and its solves of other meshes, so neither the
+    shapes nor the check meshes of their estimate that it solved are solved again."""
     from compare.routes import fe_payloads
     from compare.scenes.beam_scene import fe_beam
     from compare.scenes.case import DEFAULT_RTOL
@@ -65,7 +66,7 @@ def _modes_spectrum(args: argparse.Namespace, scene):
     payload = fe_payloads.frequencies_payload(fe_beam(scene, plane), args.model, args.omega,
                                               args.count, answer.model.size,
                                               full=answer.model.full, result=solved)
-    return payload | accuracy_fields(answer), solved
+    return payload | accuracy_fields(answer), solved, answer.solves
 
 
 def _shape_line(payload: dict, tolerance: float, frequencies_met: bool) -> str:

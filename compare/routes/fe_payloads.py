@@ -80,13 +80,16 @@ def campbell_rows(result: fem_beam.CampbellResult) -> tuple[list[str], list[list
 
 
 def write_modes(path: str | os.PathLike, beam: fem_beam.Beam, omega_rad_s: float, model: str,
-                count: int, elements: int | None, full: bool = False, result=None) -> dict:
+                count: int, elements: int | None, full: bool = False, result=None,
+                solved: tuple = ()) -> dict:
     """Write the VTU file (fields and their error estimates) and return a summary payload.
 
     ``result``: the solve of exactly this request when the caller has it (the selector
-    solved it), else it is solved here. ``shape_errors``: per written field, the estimate of
-    :mod:`fem_beam.shape_errors` (``error`` None when not meaningful, with its ``note``);
-    ``largest_shape_error``: the field with the largest (a field without one first).
+    solved it), else it is solved here; ``solved``: the selector's solves of this request
+    on other meshes, which the shape estimate uses where they are its check meshes.
+    ``shape_errors``: per written field, the estimate of :mod:`fem_beam.shape_errors`
+    (``error`` None when not meaningful, with its ``note``); ``largest_shape_error``: the
+    field with the largest (a field without one first).
     """
     from fem_beam.shape_errors import mode_shapes
     from fem_beam.solve import write_mode_shapes_vtu
@@ -97,7 +100,8 @@ def write_modes(path: str | os.PathLike, beam: fem_beam.Beam, omega_rad_s: float
         if result is None:
             result = fem_beam.frequencies(beam, omega_rad_s, model, count, full=full)
         elements = result.elements
-    shapes = mode_shapes(beam, omega_rad_s, model, count, elements, full=full, result=result)
+    shapes = mode_shapes(beam, omega_rad_s, model, count, elements, full=full, result=result,
+                         solved=solved)
     written = write_mode_shapes_vtu(path, beam, shapes)
     largest = shapes.largest()
     return {"vtu": str(written), "model": model, "omega_rad_s": omega_rad_s, "count": count,

@@ -59,6 +59,13 @@ class MeshSolves:
                                                  self.count, elements, full)
         return self._spectra[key]
 
+    def solved(self, speeds, full: bool, besides: int) -> tuple:
+        """Every result solved at exactly ``speeds`` with ``full``, on a mesh other than
+        ``besides`` (the answer's), one per speed and mesh."""
+        return tuple(r for (at, elements, with_full), (results, _) in self._spectra.items()
+                     if at == tuple(speeds) and with_full == full and elements != besides
+                     for r in results)
+
     def converged(self, omega: float, rtol: float):
         """``fem_beam.converged_frequencies`` of the simplified beam (result, choice)."""
         import fem_beam

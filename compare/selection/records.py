@@ -122,6 +122,10 @@ class Answer:
     results: tuple = field(default=(), compare=False, repr=False)
     """The route's own result objects behind ``value`` (one per speed), so a command can
     format them without solving again; not serialized."""
+    solves: tuple = field(default=(), compare=False, repr=False)
+    """The mesh route's other solves of the answered model at these speeds (its Richardson
+    checks, the meshes of its refinement), one per speed and mesh, so a command can use them
+    without solving again (``flexsat modes``' shape estimate); not serialized."""
 
     @property
     def total_error(self) -> float | None:

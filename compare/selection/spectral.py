@@ -322,7 +322,8 @@ def select_spectrum(scene: Scene, plane: str, hub: str, model: str, speeds, coun
         notes=tuple(notes + reasons if route_used == "fe" else notes))
     return Answer(kind=kind, value=_value(results, speeds, plane, hub, model, count),
                   estimated_error=estimate, tolerance=rtol, units="relative", model=record,
-                  budget=budget, results=tuple(results))
+                  budget=budget, results=tuple(results),
+                  solves=solves.solved(speeds, wants_full, size) if route_used == "fe" else ())
 
 
 def _dense_limit(hub: str) -> int | None:
