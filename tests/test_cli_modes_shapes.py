@@ -5,10 +5,16 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import numpy as np
+
 from compare.cli.app import main
+from compare.scenes.beam_scene import fe_beam, load_scene
 from fem_beam import PAPER_BEAM
-from fem_beam.export import read_field_data_vtu
+from fem_beam.export import read_field_data_vtu, read_shapes_vtu
+from fem_beam.operators import mesh_nodes
 from fem_beam.shape_errors import mode_shapes
+
+SCENES = Path(__file__).parent.parent / "scenes"
 
 
 def _run(capsys, *args) -> str:
@@ -64,7 +70,28 @@ def test_an_explicit_coarse_mesh_names_the_mesh_its_shapes_need(tmp_path, capsys
 def test_axial_modes_among_the_bending_ones_are_estimated(tmp_path, capsys):
     # the stubby beam's full model has axial modes 3 and 5: with one mode more on the check
     # meshes their solve converged differently and read as "not converging"
-    scene = Path(__file__).parent.parent / "scenes" / "stubby_fast_beam.toml"
+    scene = SCENES / "stubby_fast_beam.toml"
     out = _run(capsys, "--scene", str(scene), "--omega", "1", "--vtu", str(tmp_path / "m.vtu"))
     assert "include axial ones" in out and "shape error <= " in out
     assert "not estimated" not in out and "NOT MET" not in out
+
+
+def test_a_tabulated_mesh_whose_checks_are_not_nested_writes_no_estimate(tmp_path, capsys):
+    # the blade's stations at 0, 1 and 2 m sit on nodes: 44 elements are 22 + 22 and its
+    # checks 22 = 11 + 11 and 11 = 6 + 5, whose root segment's nodes (1/6 m apart) are not
+    # among the 22's (1/11 m apart): no Richardson over gaps at nodes the meshes do not share
+    scene = SCENES / "flapwise_blade.toml"
+    beam = fe_beam(load_scene(scene))
+    coarse, fine = mesh_nodes(beam, 11), mesh_nodes(beam, 22)
+    assert not np.isclose(coarse[:, None], fine[None, :], rtol=0, atol=1e-9).any(axis=1).all()
+    path = tmp_path / "m.vtu"
+    out = _run(capsys, "--scene", str(scene), "--omega", "1", "--elements", "44", "--vtu",
+               str(path))
+    assert "checked on NE" not in out and "shape error <=" not in out
+    assert ("shape error of mode_1 not estimated: the check meshes' nodes are not nested; the "
+            "shapes are written but their accuracy is unknown") in out
+    assert "estimated error" in out  # the frequencies' estimate needs no nesting: still given
+    # every written field is marked, none carries a number
+    _, fields = read_shapes_vtu(path)
+    assert set(fields) == {f"mode_{k}" for k in range(1, 6)} | {"tip_load_1n"}
+    assert read_field_data_vtu(path) == {f"shape_unestimated_{name}": 1.0 for name in fields}
