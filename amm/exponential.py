@@ -22,8 +22,10 @@ estimate of order h⁴ measured in the physical coordinates with the same norm a
 path. Samples between steps come from the same quadrature with the φ-functions of the
 partial step (third order), which reproduces the step's result at its end.
 
-``N`` is evaluated with :func:`amm.kernels.rhs`, the compiled right-hand side of the DOP853
-path: Ψ maps the modal state to the physical one and ΨᵀM0 maps the accelerations back. The
+``N`` is evaluated in the rest modes directly, from the rest-mode images of the model's
+matrices computed once per run: :func:`_lean_load` for the simplified model and
+:mod:`amm.full_load` for the full one (the same N as :func:`amm.kernels.rhs`, the DOP853
+path's right-hand side, would give through Ψ and ΨᵀM0, at a fraction of the arithmetic). The
 full model with a free hub is flown in the shifted coordinates of :mod:`amm.shifted_hub`,
 where the stiff axial force no longer reaches the hub through the deflection-dependent mass
 coupling; there :func:`integrate`'s states (``y0``, the samples, the final state) are shifted
@@ -41,19 +43,10 @@ import numba as nb
 import numpy as np
 import scipy.linalg
 
-from ._codes import (
-    I_FREE,
-    I_N,
-    I_PROFILE,
-    I_VARIANT,
-    R_P0,
-    R_P1,
-    R_SCHUR0,
-    VARIANT_FULL,
-    WORK_ROWS,
-)
+from ._codes import I_FREE, I_PROFILE, R_P0, R_P1
 from ._lean_ops import block, blocks
-from .kernels import SYSTEM_TYPES, by_symbol, call_rhs, hub_motion, jit, variant_entry
+from .full_load import FULL_LOAD_TYPES, SCRATCH_ROWS, call_full_load, full_load_arrays
+from .kernels import SYSTEM_TYPES, by_symbol, hub_motion, jit
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "workspace",
            "oscillator_coefficients"]
@@ -62,7 +55,8 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
-SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, _IVEC, _VEC)
+SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, *FULL_LOAD_TYPES,
+               _IVEC, _VEC)
 WORKSPACE_TYPES = (_VEC, nb.int64[:, ::1])
 _INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
@@ -145,9 +139,12 @@ class ModalSplit:
         Simplified model, prescribed hub: Ψ_qᵀV2ᵀ, the modal load per unit θ̈.
     damping : ndarray
         Damping ratio ζ of each mode's free oscillation in steps with ωh ≥ 1 (0: exact).
+    full_load : tuple of ndarray
+        Full model only: :func:`amm.full_load.full_load_arrays`, the rest-mode images of the
+        coupling matrices its load is evaluated with.
     lean : bool
-        N is evaluated directly in modal coordinates (simplified model, ``spin`` given)
-        instead of through :func:`amm.kernels.rhs`.
+        N can be evaluated in modal coordinates: the simplified model (``spin`` given) or the
+        full one (``full_load`` given); :func:`integrate` takes no other.
     per_step : bool
         The step is controlled with the error estimate times h/h_ref, an O(h⁵) quantity like
         the step's local error, h_ref = :data:`PER_STEP_REFERENCE` / ω_a with ω_a the lowest
@@ -166,24 +163,31 @@ class ModalSplit:
     hub_load: np.ndarray | None = None
     damping: np.ndarray | None = None
     per_step: bool = False
+    full_load: tuple | None = None
 
     @property
     def lean(self) -> bool:
-        return self.spin is not None
+        return self.spin is not None or self.full_load is not None
 
     def as_tuple(self) -> tuple:
         """The tuple passed to :func:`integrate`, for one run: its last entry is the step
         controller's memory (the previous step's error), which :func:`integrate` reads and
         leaves for the next chunk, so a run in chunks takes the steps of one call."""
         m = self.mu.size
+        if not self.lean:
+            raise ValueError("the exponential integrator evaluates N in the rest modes: give "
+                             "the simplified model's spin mass or the full model's arrays")
 
         def given(array, shape):
             return np.zeros(shape) if array is None else np.ascontiguousarray(array)
 
+        full = self.full_load or (np.zeros(1, dtype=np.int64), np.zeros((1, 1)),
+                                  np.zeros((1, 1)))
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
-                given(self.damping, m),
-                np.array([int(self.lean), int(self.per_step)], dtype=np.int64), np.ones(1))
+                given(self.damping, m), *full,
+                np.array([1 if self.spin is not None else 2, int(self.per_step)],
+                         dtype=np.int64), np.ones(1))
 
 
 def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
@@ -426,73 +430,6 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
 _call_to_physical = by_symbol(_to_physical, "amm.exponential._to_physical")
 
 
-@_lean(nb.void(_F, _MAT, _I, _MAT, _I, *SYSTEM_TYPES, _VEC, _MAT, _MAT, _IVEC, _IVEC,
-               _MAT, _MAT, _MAT, _VEC, _I))
-def _general_load(t, modal, row, loads, out_row, ints, reals, ops, vecs, mu, psi, to_modal,
-                  positions, velocities, work, physical, derivative, accel, kernel):
-    """N through :func:`amm.kernels.rhs` (the full model): x = Ψξ, ẍ from the variant's entry
-    (:func:`amm.kernels.variant_entry`; ``kernel``, :func:`amm.kernels.rhs_address`, is kept
-    for the callers), N = ΨᵀM0ẍ + μξ. Compiled on its own:
-    inlined, it doubled the integrator's compile time.
-
-    With a free hub the integrator's coordinates are the shifted ones of
-    :mod:`amm.shifted_hub` (φ = θ − c/Js, q̃2 = q2 + c2 c/Js, c = q1ᵀRq̃2): the state is
-    mapped to the model's own before the kernel is called, and its accelerations back,
-    φ̈ = θ̈ − c̈/Js and q̃̈2 = q̈2 + c2 c̈/Js with c̈ = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̃̈2 (solved
-    for, q̃̈2 holding c̈ itself). R = ops[7], c2 = M2⁻¹V2 = vecs[0], Rc2 = vecs[4],
-    Js = reals[R_SCHUR0].
-    """
-    m = mu.size
-    _call_to_physical(modal, row, psi, positions, velocities, physical, 0)
-    shifted = ints[I_FREE] != 0 and ints[I_VARIANT] == VARIANT_FULL
-    n = ints[I_N]
-    p0, v0, q0, u0 = 2, 2 + n, 2 + 2 * n, 2 + 3 * n
-    js = reals[R_SCHUR0]
-    c = c_rate = 0.0
-    if shifted:
-        # Rq̃2 and Rũ2 kept in rows 11 and 12 of the scratch, which the full variant leaves
-        for i in range(n):
-            rq = ru = 0.0
-            for j in range(n):
-                rq += ops[7, i, j] * physical[0, q0 + j]
-                ru += ops[7, i, j] * physical[0, u0 + j]
-            work[11, i] = rq
-            work[12, i] = ru
-            c += physical[0, p0 + i] * rq
-            c_rate += physical[0, v0 + i] * rq + physical[0, p0 + i] * ru
-        c /= js
-        c_rate /= js
-        physical[0, 0] += c
-        physical[0, 1] += c_rate
-        for i in range(n):
-            physical[0, q0 + i] -= vecs[0, i] * c
-            physical[0, u0 + i] -= vecs[0, i] * c_rate
-    call_rhs(variant_entry(ints[I_VARIANT]), t, physical, 0, derivative, 0, ints, reals, ops,
-             vecs, work)
-    if shifted:
-        # c̈ (Js − q1ᵀRc2)/Js = q̈1ᵀRq̃2 + 2u1ᵀRũ2 + q1ᵀRq̈2 (vecs[4] = Rc2)
-        free_part = coupling = 0.0
-        for i in range(n):
-            ra = 0.0
-            for j in range(n):
-                ra += ops[7, i, j] * derivative[0, u0 + j]
-            free_part += (derivative[0, v0 + i] * work[11, i]
-                          + 2.0 * physical[0, v0 + i] * work[12, i]
-                          + physical[0, p0 + i] * ra)
-            coupling += physical[0, p0 + i] * vecs[4, i]
-        c_accel = free_part / (js - coupling)
-        derivative[0, 1] -= c_accel
-        for i in range(n):
-            derivative[0, u0 + i] += vecs[0, i] * c_accel
-    for i in range(m):
-        accel[i] = derivative[0, velocities[i]]
-    for i in range(m):
-        acc = mu[i] * modal[row, i]
-        for j in range(m):
-            acc += to_modal[i, j] * accel[j]
-        loads[out_row, i] = acc
-
-_call_general_load = by_symbol(_general_load, "amm.exponential._general_load")
 
 
 # stages 2–5, the result, and the check at ¾ of the step
@@ -563,11 +500,12 @@ def workspace(n_state: int, split: tuple, system: tuple) -> tuple:
     call, except the entries of ``table`` that stay zero, so one workspace serves all the
     chunks of a run."""
     n, m = n_state, split[0].size
-    # in the order integrate takes them: omega, work, physical, derivative, accel, modal,
+    # in the order integrate takes them: omega, work, accel, modal,
     # loads, half, full, check, table, prop, defect, dense_phi, error_time, dense_prop,
     # scratch, undamped, quarter, trig, dense_trig, y_new, y_old, error_modal,
     # error_physical, error_time_physical; one buffer (amm._lean_ops.blocks)
-    return blocks([(m,), (WORK_ROWS, int(system[0][5])), (1, n), (1, n), (m,), (3, 2 * m),
+    # work: the full model's load scratch (amm.full_load), n + 1 wide
+    return blocks([(m,), (SCRATCH_ROWS, int(system[0][5]) + 1), (m,), (3, 2 * m),
                    (7, m), (8, m), (8, m), (8, m), (6, 5, 2, m), (3, 3, m), (2, m), (6, m),
                    (1, 2 * m), (3, m), (6,), (m,), (3, m), (3, 3, m), (3, m), (1, n), (1, n),
                    (1, 2 * m), (1, n), (n,)])
@@ -583,13 +521,14 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
 
     ``split`` is :meth:`ModalSplit.as_tuple`, ``arrays`` :func:`workspace`; ``tip2``/``i2``
     are unused (the tip is ``split.tip · ξ``) but kept so the chunk driver calls both
-    integrators alike, and so is ``kernel`` (:func:`amm.kernels.rhs_address`): the full
-    model's load calls the variant's compiled entry (:func:`amm.kernels.variant_entry`).
+    integrators alike, and so is ``kernel`` (:func:`amm.kernels.rhs_address`). Both models
+    evaluate their load in the rest modes: the simplified one in :func:`_lean_load`, the full
+    one in :func:`amm.full_load._full_load` (``lean_flag[0]`` 1 and 2).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
-     lean_flag, memory) = split
-    ints, reals, ops, vecs = system
-    lean = lean_flag[0] != 0
+     index, coupling, coupling_vecs, lean_flag, memory) = split
+    ints, reals, _ops, _vecs = system
+    simplified = lean_flag[0] == 1
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
     per_step = lean_flag.size > 1 and lean_flag[1] != 0
     # the work arrays: views of one buffer (an array argument each would cost numba's
@@ -597,30 +536,28 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     buffer, layout = arrays
     omega = block(buffer, layout, 0, 1)
     work = block(buffer, layout, 1, 2)
-    physical = block(buffer, layout, 2, 2)
-    derivative = block(buffer, layout, 3, 2)
-    accel = block(buffer, layout, 4, 1)
-    modal = block(buffer, layout, 5, 2)
-    loads = block(buffer, layout, 6, 2)
-    half = block(buffer, layout, 7, 2)
-    full = block(buffer, layout, 8, 2)
-    check = block(buffer, layout, 9, 2)
-    table = block(buffer, layout, 10, 4)
-    prop = block(buffer, layout, 11, 3)
-    defect = block(buffer, layout, 12, 2)
-    dense_phi = block(buffer, layout, 13, 2)
-    error_time = block(buffer, layout, 14, 2)
-    dense_prop = block(buffer, layout, 15, 2)
-    scratch = block(buffer, layout, 16, 1)
-    undamped = block(buffer, layout, 17, 1)
-    quarter = block(buffer, layout, 18, 2)
-    trig = block(buffer, layout, 19, 3)
-    dense_trig = block(buffer, layout, 20, 2)
-    y_new = block(buffer, layout, 21, 2)
-    y_old = block(buffer, layout, 22, 2)
-    error_modal = block(buffer, layout, 23, 2)
-    error_physical = block(buffer, layout, 24, 2)
-    error_time_physical = block(buffer, layout, 25, 1)
+    accel = block(buffer, layout, 2, 1)
+    modal = block(buffer, layout, 3, 2)
+    loads = block(buffer, layout, 4, 2)
+    half = block(buffer, layout, 5, 2)
+    full = block(buffer, layout, 6, 2)
+    check = block(buffer, layout, 7, 2)
+    table = block(buffer, layout, 8, 4)
+    prop = block(buffer, layout, 9, 3)
+    defect = block(buffer, layout, 10, 2)
+    dense_phi = block(buffer, layout, 11, 2)
+    error_time = block(buffer, layout, 12, 2)
+    dense_prop = block(buffer, layout, 13, 2)
+    scratch = block(buffer, layout, 14, 1)
+    undamped = block(buffer, layout, 15, 1)
+    quarter = block(buffer, layout, 16, 2)
+    trig = block(buffer, layout, 17, 3)
+    dense_trig = block(buffer, layout, 18, 2)
+    y_new = block(buffer, layout, 19, 2)
+    y_old = block(buffer, layout, 20, 2)
+    error_modal = block(buffer, layout, 21, 2)
+    error_physical = block(buffer, layout, 22, 2)
+    error_time_physical = block(buffer, layout, 23, 1)
     m = mu.size
     n = y0.size
     lowest_damped = math.inf
@@ -703,13 +640,12 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     v += table[s, j, 1, k] * g
                 modal[row, k] = x
                 modal[row, m + k] = v
-        if lean:
+        if simplified:
             _call_lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
                        hub_load, accel)
         else:
-            _call_general_load(t_load, modal, row, loads, s + 1, ints, reals, ops, vecs, mu, psi,
-                          to_modal, positions, velocities, work, physical, derivative, accel,
-                          kernel)
+            call_full_load(t_load, modal, row, loads, s + 1, ints, reals, mu, index, coupling,
+                           coupling_vecs, work)
         evaluations += 1
         if s < 5:
             s += 1
@@ -854,8 +790,8 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     tip2 : ndarray
         Bending shapes at the tip, φ2(L) (m per unit q2).
     foam : float
-        1 for FOAM (foreshortening kept), 0 for TLAM: the simplified model's lean path
-        evaluates N itself and needs it.
+        1 for FOAM (foreshortening kept), 0 for TLAM: both loads are evaluated in the rest
+        modes (:func:`_lean_load`, :mod:`amm.full_load`) and need it.
     """
     m = matrices
     n = m.modes
@@ -889,7 +825,8 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     split = modal_split(mass, stiffness, positions, velocities, tip,
                         np.arange(hub, hub + n1) if full else None, AXIAL_DAMPING_RATIO)
     if full:
-        return dataclasses.replace(split, per_step=True)
+        return dataclasses.replace(split, per_step=True,
+                                   full_load=full_load_arrays(m, split.psi, free, foam))
     psi_q = split.psi[block]
     spin = psi_q.T @ (m.M2_spin - foam * m.D) @ psi_q
     hub_row = split.psi[0] if free else None

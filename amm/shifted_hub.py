@@ -18,9 +18,9 @@ with c2 = M2⁻¹V2 and Js = J − V2ᵀM2⁻¹V2 (the hub's inertia with the be
 that coupling off to second order: it is the shift ``M_SS⁻¹ M_S1`` of the slow coordinates
 (θ, q2) along the first-order coupling column of q1, so the axial coordinates' mass coupling
 to (φ, q̃2) starts at products such as (Rq2)(Rq2)ᵀ/Js. It is exact (invertible, no model
-change): the integrator evaluates the model in (θ, q2) and maps the accelerations back
-(:func:`amm.exponential._general_load`). The rest problem is unchanged (c = 0 at rest), so is
-the split. The tip, the hub angle and rate are mapped back here for the samples
+change): the integrator's load is the model's, written in these coordinates
+(:mod:`amm.full_load`). The rest problem is unchanged (c = 0 at rest), so is the split.
+The tip, the hub angle and rate are mapped back here for the samples
 (docs/theory/exponential-integrator.md, "The shifted hub").
 """
 

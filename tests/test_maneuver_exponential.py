@@ -1,5 +1,6 @@
-"""The exponential integrator of the maneuvers (amm.exponential): φ-functions, order, the
-lean modal load against the kernel path, agreement with DOP853 and the invariants."""
+"""The exponential integrator of the maneuvers (amm.exponential): φ-functions, order,
+agreement with DOP853 and the invariants (its modal loads against the kernel path:
+tests/test_modal_loads.py)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ import numpy as np
 import pytest
 
 import amm
-from amm import exponential, kernels
+from amm import exponential
 from amm.maneuvers import SpinUp, TorqueSlew
-from amm.simulation import _prepare, simulate
+from amm.simulation import simulate
 
 SAT = amm.PAPER_SATELLITE
 SLEW = TorqueSlew(300.0, 15.0)
@@ -56,29 +57,6 @@ def test_step_not_bound_by_the_fastest_mode():
                               method="exponential", fixed_step_s=0.0125)
         errors[modes] = _tip_error(reference, trajectory)
     assert errors[40] < 3 * errors[5] + 1e-10 and errors[40] < 5e-8, errors
-
-
-@pytest.mark.parametrize("maneuver", [SLEW, SpinUp(1.0, 15.0)], ids=["free", "prescribed"])
-def test_lean_load_equals_the_kernel_path(maneuver):
-    # the simplified model's N, written out in modal coordinates, against the same N through
-    # amm.kernels.rhs and the transforms: the two paths differ by round-off only
-    prepared, system = _prepare(SAT, maneuver, "foam", 6, "none", method="exponential")
-    lean = prepared.split
-    general = lean[:6] + (np.zeros_like(lean[6]), lean[7], lean[8], lean[9],
-                          np.zeros(1, dtype=np.int64), np.ones(1))
-    t_out = np.linspace(0.0, 12.0, 25)
-    results = []
-    for split in (lean[:-1] + (np.ones(1),), general):
-        y_out = np.zeros((t_out.size, prepared.n_state))
-        out = exponential.integrate(np.zeros(prepared.n_state), 0.0, 12.0, t_out, 1e-9, 1e-11,
-                                    100000, prepared.tip_check, prepared.i2, 1e3, system,
-                                    split, 0.0, prepared.max_step_s, 0.0, False,
-                                    kernels.rhs_address(), y_out, np.zeros(prepared.n_state),
-                                    exponential.workspace(prepared.n_state, split, system))
-        results.append((y_out, out[3]))
-    assert results[0][1] == results[1][1]  # same steps
-    scale = np.max(np.abs(results[1][0]))
-    assert np.max(np.abs(results[0][0] - results[1][0])) <= 1e-10 * scale
 
 
 @pytest.mark.parametrize("full,modes,maneuver,t_end,rtol,bound", [
