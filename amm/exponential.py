@@ -45,7 +45,13 @@ import scipy.linalg
 
 from ._codes import I_FREE, I_PROFILE, R_P0, R_P1
 from ._lean_ops import block, blocks
-from .full_load import FULL_LOAD_TYPES, SCRATCH_ROWS, call_full_load, full_load_arrays
+from .full_load import (
+    FULL_LOAD_TYPES,
+    SCRATCH_ROWS,
+    blocks_first,
+    call_full_load,
+    full_load_arrays,
+)
 from .kernels import SYSTEM_TYPES, by_symbol, hub_motion, jit
 
 __all__ = ["ModalSplit", "modal_split", "rest_split", "integrate", "workspace",
@@ -181,8 +187,7 @@ class ModalSplit:
         def given(array, shape):
             return np.zeros(shape) if array is None else np.ascontiguousarray(array)
 
-        full = self.full_load or (np.zeros(1, dtype=np.int64), np.zeros((1, 1)),
-                                  np.zeros((1, 1)))
+        full = self.full_load or (np.zeros((1, 1)), np.zeros((1, 1)))
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
                 given(self.damping, m), *full,
@@ -526,7 +531,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     one in :func:`amm.full_load._full_load` (``lean_flag[0]`` 1 and 2).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
-     index, coupling, coupling_vecs, lean_flag, memory) = split
+     coupling, coupling_vecs, lean_flag, memory) = split
     ints, reals, _ops, _vecs = system
     simplified = lean_flag[0] == 1
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
@@ -644,7 +649,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
             _call_lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
                        hub_load, accel)
         else:
-            call_full_load(t_load, modal, row, loads, s + 1, ints, reals, mu, index, coupling,
+            call_full_load(t_load, modal, row, loads, s + 1, ints, reals, mu, coupling,
                            coupling_vecs, work)
         evaluations += 1
         if s < 5:
@@ -825,8 +830,15 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     split = modal_split(mass, stiffness, positions, velocities, tip,
                         np.arange(hub, hub + n1) if full else None, AXIAL_DAMPING_RATIO)
     if full:
-        return dataclasses.replace(split, per_step=True,
-                                   full_load=full_load_arrays(m, split.psi, free, foam))
+        # the load reads each block's modes contiguously (amm.full_load)
+        order = blocks_first(split.mu, split.psi, np.arange(hub, hub + n1))
+        psi = np.ascontiguousarray(split.psi[:, order])
+        return dataclasses.replace(
+            split, mu=np.ascontiguousarray(split.mu[order]), psi=psi,
+            to_modal=np.ascontiguousarray(split.to_modal[order]),
+            tip=np.ascontiguousarray(split.tip[order]),
+            damping=np.ascontiguousarray(split.damping[order]), per_step=True,
+            full_load=full_load_arrays(m, psi, free, foam))
     psi_q = split.psi[block]
     spin = psi_q.T @ (m.M2_spin - foam * m.D) @ psi_q
     hub_row = split.psi[0] if free else None

@@ -25,10 +25,10 @@ _F, _MAT, _VEC, _IVEC = nb.float64, nb.float64[:, ::1], nb.float64[::1], nb.int6
 
 @functools.cache
 def _full_entry():
-    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _IVEC, _MAT, _MAT, _MAT))
-    def entry(t, modal, loads, ints, reals, mu, index, coupling, cvecs, work):
-        full_load.call_full_load(t, modal, 0, loads, 0, ints, reals, mu, index, coupling,
-                                 cvecs, work)
+    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _MAT, _MAT, _MAT))
+    def entry(t, modal, loads, ints, reals, mu, coupling, cvecs, work):
+        full_load.call_full_load(t, modal, 0, loads, 0, ints, reals, mu, coupling, cvecs,
+                                 work)
     return entry
 
 
@@ -52,8 +52,8 @@ def _modal_load(t, xi, prepared, system) -> np.ndarray:
         _simplified_entry()(t, modal, loads, ints, reals, mu, split[6], split[7], split[8],
                             np.zeros(mu.size))
     else:
-        index, coupling, cvecs = split[10:13]
-        _full_entry()(t, modal, loads, ints, reals, mu, index, coupling, cvecs,
+        coupling, cvecs = split[10:12]
+        _full_entry()(t, modal, loads, ints, reals, mu, coupling, cvecs,
                       np.zeros((full_load.SCRATCH_ROWS, coupling.shape[1])))
     return loads[0]
 
@@ -148,9 +148,8 @@ def test_full_load_on_other_satellites():
 def test_a_split_whose_axial_modes_mix_is_refused():
     prepared, _ = _prepare(SAT, SLEW, "foam", 3, "dynamic", method="exponential")
     psi = prepared.split[1].copy()
-    # a column holding both an axial and a bending entry: the load's block formulas no
-    # longer apply
-    psi[1, np.flatnonzero(psi[-1])[0]] = 1e-3
+    # a hub–bending mode with an axial entry: the load's block formulas no longer apply
+    psi[1, 0] = 1e-3
     with pytest.raises(ValueError, match="axial block"):
         full_load.full_load_arrays(prepared.matrices, psi, True, 1.0)
 
