@@ -62,7 +62,7 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, *FULL_LOAD_TYPES,
-               _IVEC, _VEC)
+               _VEC, _IVEC, _VEC)
 WORKSPACE_TYPES = (_VEC, nb.int64[:, ::1])
 _INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
@@ -145,6 +145,9 @@ class ModalSplit:
         Simplified model, prescribed hub: Ψ_qᵀV2ᵀ, the modal load per unit θ̈.
     damping : ndarray
         Damping ratio ζ of each mode's free oscillation in steps with ωh ≥ 1 (0: exact).
+    spin_rate_rad_s : float
+        Ω (rad/s) the split is about (:func:`rest_split`): the loads subtract Ω² times the
+        spin mass, which the oscillators hold. 0 for the structure at rest.
     full_load : tuple of ndarray
         Full model only: :func:`amm.full_load.full_load_arrays`, the rest-mode images of the
         coupling matrices its load is evaluated with.
@@ -170,6 +173,7 @@ class ModalSplit:
     damping: np.ndarray | None = None
     per_step: bool = False
     full_load: tuple | None = None
+    spin_rate_rad_s: float = 0.0
 
     @property
     def lean(self) -> bool:
@@ -190,7 +194,7 @@ class ModalSplit:
         full = self.full_load or (np.zeros((1, 1)), np.zeros((1, 1)))
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
-                given(self.damping, m), *full,
+                given(self.damping, m), *full, np.array([self.spin_rate_rad_s ** 2]),
                 np.array([1 if self.spin is not None else 2, int(self.per_step)],
                          dtype=np.int64), np.ones(1))
 
@@ -384,14 +388,16 @@ def _spin_product(spin, modal, row, w):
 _call_spin_product = by_symbol(_spin_product, "amm.exponential._spin_product")
 
 
-@_lean(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC))
-def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load, w):
+@_lean(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _F, _VEC))
+def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hub_load,
+               split_rate2, w):
     """N of the simplified model in the rest modes, one m × m product
     (docs/theory/exponential-integrator.md): with w = S̃ξ (S̃ the modal spin mass), s = ξ·w = q·Gq,
     free hub: r = ψ0 (τ − 2θ̇ ξ̇·w) + θ̇² w, θ̈ = ψ0·(r − μξ)/(1 + |ψ0|² s), N = r − ψ0 s θ̈;
-    prescribed hub: N = θ̇² w − ṽ θ̈. Compiled on its own, its arrays passed unpacked:
-    inlined into the integrator at numba's IR level it cost ~0.5 s more cold compile and
-    ran ~1.7× slower (n = 5)."""
+    prescribed hub: N = (θ̇² − Ω²) w − ṽ θ̈ with Ω² = ``split_rate2`` the rate the split is
+    about (:func:`rest_split`; the modes, S̃ and ṽ are that split's). Compiled on its own,
+    its arrays passed unpacked: inlined into the integrator at numba's IR level it cost
+    ~0.5 s more cold compile and ran ~1.7× slower (n = 5)."""
     m = mu.size
     _, rate, third = hub_motion(ints[I_PROFILE], reals[R_P0], reals[R_P1], t)
     free = ints[I_FREE] != 0
@@ -414,7 +420,7 @@ def _lean_load(t, modal, row, loads, out_row, ints, reals, mu, spin, hub_row, hu
             loads[out_row, k] = hub_row[k] * f0 + w2 * w[k] - hub_row[k] * s * accel
     else:
         for k in range(m):
-            loads[out_row, k] = w2 * w[k] - hub_load[k] * third
+            loads[out_row, k] = (w2 - split_rate2) * w[k] - hub_load[k] * third
 
 _call_lean_load = by_symbol(_lean_load, "amm.exponential._lean_load")
 
@@ -531,7 +537,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     one in :func:`amm.full_load._full_load` (``lean_flag[0]`` 1 and 2).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
-     coupling, coupling_vecs, lean_flag, memory) = split
+     coupling, coupling_vecs, reference, lean_flag, memory) = split
     ints, reals, _ops, _vecs = system
     simplified = lean_flag[0] == 1
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
@@ -647,10 +653,10 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 modal[row, m + k] = v
         if simplified:
             _call_lean_load(t_load, modal, row, loads, s + 1, ints, reals, mu, spin, hub_row,
-                       hub_load, accel)
+                       hub_load, reference[0], accel)
         else:
             call_full_load(t_load, modal, row, loads, s + 1, ints, reals, mu, coupling,
-                           coupling_vecs, work)
+                           coupling_vecs, reference[0], work)
         evaluations += 1
         if s < 5:
             s += 1
@@ -778,8 +784,9 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
 
 
 def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
-               foam: float = 1.0) -> ModalSplit:
-    """The split about the structure at rest for a maneuver's state layout.
+               foam: float = 1.0, spin_rate_rad_s: float = 0.0) -> ModalSplit:
+    """The split about the structure at rest, or spinning steadily, for a maneuver's state
+    layout.
 
     The physical state is ``(θ, θ̇)`` for a free hub, then ``(q1, u1)`` in the full model,
     then ``(q2, u2)`` (the layout of :mod:`amm.kernels`); the generalized coordinates are
@@ -797,8 +804,22 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     foam : float
         1 for FOAM (foreshortening kept), 0 for TLAM: both loads are evaluated in the rest
         modes (:func:`_lean_load`, :mod:`amm.full_load`) and need it.
+    spin_rate_rad_s : float
+        Ω (rad/s), prescribed hub only: split about the structure spinning at Ω, K0 less
+        Ω² times the spin mass (K1 − Ω²M1, K2 − Ω²(M2_spin − D)), so that at the rate Ω the
+        spin stiffening is in the oscillators and not in N
+        (docs/theory/exponential-integrator.md, "Spinning: the split about the coast rate").
+
+    Raises
+    ------
+    ValueError
+        For a free hub with Ω ≠ 0, or where K0 − Ω² × the spin mass is not positive
+        semi-definite (TLAM past its divergence speed).
     """
     m = matrices
+    rate2 = float(spin_rate_rad_s) ** 2
+    if free and rate2 != 0.0:
+        raise ValueError("a split about a spin rate needs a prescribed hub")
     n = m.modes
     n1 = n if full else 0
     hub = 1 if free else 0
@@ -816,12 +837,12 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
     if full:
         block = slice(hub, hub + n1)
         mass[block, block] = m.M1
-        stiffness[block, block] = m.K1
+        stiffness[block, block] = m.K1 - rate2 * m.M1
         positions[block] = offset + np.arange(n)
         velocities[block] = offset + n + np.arange(n)
     block = slice(hub + n1, size)
     mass[block, block] = m.M2
-    stiffness[block, block] = m.K2
+    stiffness[block, block] = m.K2 - rate2 * (m.M2_spin - foam * m.D)
     positions[block] = offset + 2 * n1 + np.arange(n)
     velocities[block] = offset + 2 * n1 + n + np.arange(n)
     tip = np.zeros(size)
@@ -838,10 +859,12 @@ def rest_split(matrices, full: bool, free: bool, tip2: np.ndarray,
             to_modal=np.ascontiguousarray(split.to_modal[order]),
             tip=np.ascontiguousarray(split.tip[order]),
             damping=np.ascontiguousarray(split.damping[order]), per_step=True,
-            full_load=full_load_arrays(m, psi, free, foam))
+            full_load=full_load_arrays(m, psi, free, foam), spin_rate_rad_s=abs(
+                float(spin_rate_rad_s)))
     psi_q = split.psi[block]
     spin = psi_q.T @ (m.M2_spin - foam * m.D) @ psi_q
     hub_row = split.psi[0] if free else None
     hub_load = None if free else psi_q.T @ m.V2
     return ModalSplit(split.mu, split.psi, split.to_modal, split.positions, split.velocities,
-                      split.tip, spin, hub_row, hub_load)
+                      split.tip, spin, hub_row, hub_load,
+                      spin_rate_rad_s=abs(float(spin_rate_rad_s)))

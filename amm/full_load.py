@@ -50,12 +50,15 @@ SCRATCH_ROWS = 7
 _V1, _RC, _GC, _KC, _HUB, _V2, _SCALARS = 0, 1, 2, 3, 4, 5, 6
 
 
-@jit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _MAT, _MAT),
+@jit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _MAT, _F, _MAT),
      refcounts=False, wrapper=False)
-def _full_load(t, modal, row, loads, out_row, ints, reals, mu, coupling, cvecs, work):
+def _full_load(t, modal, row, loads, out_row, ints, reals, mu, coupling, cvecs, split_rate2,
+               work):
     """loads[out_row] = N at modal[row] = (ξ, ξ̇) (see the module docstring), the modes of the
     hub–bending block first (η, nb of them), then the axial ones (ζ, n); ``coupling``:
-    R̃ (n rows) over G̃ (nb rows); ``cvecs``: the rows _V1 … _SCALARS; ``work``: scratch.
+    R̃ (n rows) over G̃ (nb rows); ``cvecs``: the rows _V1 … _SCALARS; ``split_rate2``: Ω²
+    of a prescribed hub's split about the spin rate Ω (its oscillators hold Ω²M1 and
+    Ω²G, so N has (θ̇² − Ω²) on them; 0 at rest); ``work``: scratch.
 
     One body for both hubs (each loop is code LLVM optimizes and emits): a prescribed hub is
     the free hub's formulas with p = 0, no shift, the hub row's coupling ΨqᵀV2 in w̃ and θ̇, θ̈
@@ -119,11 +122,13 @@ def _full_load(t, modal, row, loads, out_row, ints, reals, mu, coupling, cvecs, 
     hub = v1zd + zzd + q2gu2
     we = (0.5 * inertia_change - rcz) / js
     w2 = rate * rate
+    # the spin terms the oscillators do not hold
+    w2s = w2 - split_rate2
     torque = accel - 2.0 * rate * hub
     pp = pw = pz = ww = wz = pb = wb = zb = 0.0
     for i in range(n):
         a = nb_ + i
-        y = w2 * (cvecs[_V1, i] + modal[row, a]) + 2.0 * rate * (
+        y = w2 * cvecs[_V1, i] + w2s * modal[row, a] + 2.0 * rate * (
             work[1, i] - cvecs[_RC, i] * shift_rate)
         w = -(work[0, i] - cvecs[_RC, i] * shift)
         zi = work[0, i]
@@ -136,7 +141,7 @@ def _full_load(t, modal, row, loads, out_row, ints, reals, mu, coupling, cvecs, 
         zb += zi * bi
     for k in range(nb_):
         p = cvecs[_HUB, k]
-        y = (p * torque + w2 * (work[4, k] - cvecs[_GC, k] * shift)
+        y = (p * torque + w2s * (work[4, k] - cvecs[_GC, k] * shift)
              - 2.0 * rate * work[3, k] + cvecs[_KC, k] * shift)
         w = p * 0.5 * inertia_change + cvecs[_V2, k] + work[2, k]
         zk = work[2, k]

@@ -8,6 +8,7 @@ chunk ends (docs/theory/time-integration.md).
 
 from __future__ import annotations
 
+import bisect
 import signal
 import threading
 from collections.abc import Callable, Iterator
@@ -44,10 +45,19 @@ t_f = 1 s: a 1e-12 s tail failed as "step size collapsed"), and the kink inside 
 step is 1e-9 of it."""
 
 
-def _segments(maneuver: Maneuver, t_end: float) -> list[tuple[float, float]]:
+def _segments(maneuver: Maneuver, t_end: float,
+              breaks: tuple[float, ...] = ()) -> list[tuple[float, float]]:
+    """The pieces a run is flown in: split at the maneuver's end, and the maneuver itself at
+    ``breaks`` (where the exponential method changes its split) a shortest tail clear of
+    both ends."""
+    pieces = [(0.0, t_end)]
     if maneuver.end_s + _SHORTEST_TAIL * max(1.0, maneuver.end_s) < t_end:
-        return [(0.0, maneuver.end_s), (maneuver.end_s, t_end)]
-    return [(0.0, t_end)]
+        pieces = [(0.0, maneuver.end_s), (maneuver.end_s, t_end)]
+    a, b = pieces[0]
+    inner = [x for x in sorted(breaks)
+             if a + _SHORTEST_TAIL * max(1.0, x) < x < b - _SHORTEST_TAIL * max(1.0, b)]
+    edges = [a, *inner, b]
+    return list(zip(edges[:-1], edges[1:], strict=True)) + pieces[1:]
 
 
 def _reason(status: int, t_stop: float, bound: float, max_steps: int,
@@ -137,13 +147,19 @@ def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mo
     """DOP853 (:mod:`amm.compiled`), or the exponential integrator when the prepared run
     carries a modal split (:mod:`amm.exponential`)."""
     to_model = None
+    breaks: tuple[float, ...] = ()
     if prepared.split is not None:
         from . import exponential, shifted_hub
 
-        split = prepared.split
-        arrays = exponential.workspace(prepared.n_state, split, system)
+        arrays = exponential.workspace(prepared.n_state, prepared.split, system)
+        plan = prepared.split_plan or ((0.0, prepared.split),)
+        starts = [start for start, _ in plan]
+        # each split flies its own piece of the run (a spin-up's bands of θ̇², its coast)
+        breaks = tuple(starts[1:])
 
         def integrator(y, t, b, samples, rtol, atol, allowance, tip, i2, bound, system, *rest):
+            # by the piece's end, so every chunk of a piece takes the same split
+            split = plan[max(bisect.bisect_left(starts, b) - 1, 0)][1]
             return exponential.integrate(y, t, b, samples, rtol, atol, allowance, tip, i2,
                                          bound, system, split, *rest, arrays)
         if shifted_hub.is_shifted(system):
@@ -157,11 +173,11 @@ def run_compiled(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, mo
             return compiled.integrate(*args, arrays)
     with _interrupts_between_chunks() as deliver_signals:
         return _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed,
-                       max_steps, deliver_signals, progress, integrator, to_model)
+                       max_steps, deliver_signals, progress, integrator, to_model, breaks)
 
 
 def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, max_steps,
-            deliver_signals, progress, integrator, to_model=None):
+            deliver_signals, progress, integrator, to_model=None, breaks=()):
     # from rest: zero in the model's coordinates and in shifted ones alike
     y = np.zeros(prepared.n_state)
     y_stop = np.zeros(prepared.n_state)
@@ -172,7 +188,7 @@ def _chunks(prepared, system, maneuver, t_end, t_out, rtol, atol, bound, fixed, 
     chunk = _chunk_steps(prepared.n_state)
     kernel = kernels.rhs_address()  # this process's compiled right-hand side
     rtol, atol, fixed = float(rtol), float(atol), float(fixed)
-    for index, (a, b) in enumerate(_segments(maneuver, t_end)):
+    for index, (a, b) in enumerate(_segments(maneuver, t_end, breaks)):
         # a sample on a segment boundary belongs to the first segment
         lo = 0 if index == 0 else np.searchsorted(t_out, a, side="right")
         hi = np.searchsorted(t_out, b, side="right")

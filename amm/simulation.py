@@ -47,7 +47,13 @@ from .matrices import ModalMatrices, modal_matrices, shape_integral
 from .parameters import Satellite
 from .reference import axial_stretch
 from .runs import DIVERGENCE_MULTIPLE, run_compiled, run_scipy
-from .systems import ResidualBasis, axial_modes, compiled_system, residual_system
+from .systems import (
+    ResidualBasis,
+    axial_modes,
+    bending_modes,
+    compiled_system,
+    residual_system,
+)
 from .trajectory import Trajectory, elastic_energy, invariants
 
 __all__ = ["Trajectory", "simulate", "sweep", "DEFAULT_RTOL", "DEFAULT_ATOL",
@@ -140,6 +146,7 @@ class _Model:
     phi: np.ndarray | None = None
     split: tuple | None = None
     method: str = "compiled"
+    split_plan: tuple | None = None
 
 
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
@@ -184,17 +191,64 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
         # full model's axial modes damped where a step does not resolve them, its free hub
         # flown in the shifted coordinates of amm.shifted_hub)
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
+        plan = None
+        if axial == "none" and not free:
+            plan = _spin_plan(matrices, maneuver, tip2, foam, split)
         cap = np.inf
         if axial == "dynamic":
             cap = AXIAL_STEP_LIMIT / float(np.sqrt(np.min(axial_modes(matrices)[0])))
         return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state, cap,
-                       n_state - 2 * n, tip2, split=split, method=method), system)
+                       n_state - 2 * n, tip2, split=split, method=method,
+                       split_plan=plan), system)
     omega_max = _highest_frequency(matrices, axial == "dynamic")
     phi = system[2][1] if modal else None
     return (_Model(matrices, axial, free, foam, tip2, tip1, s_tip, n_state,
                    STABILITY_FRACTION * DOP853_IMAGINARY_LIMIT / omega_max,
                    n_state - 2 * n, tip2 if phi is None else np.ascontiguousarray(phi.T @ tip2),
                    phi=phi, method=method), system)
+
+
+SPIN_SPLITS_MAX = 16
+"""At most this many splits about the spin rate over a spin-up's ramp (:func:`_spin_plan`)."""
+
+
+def _spin_plan(matrices: ModalMatrices, maneuver: Maneuver, tip2: np.ndarray, foam: float,
+               rest: tuple) -> tuple | None:
+    """The exponential method's splits of a prescribed spin-up, simplified model: ((t_start,
+    split), …) from t = 0, each split about the structure spinning at a rate of its own, so
+    that the spin stiffening is in the oscillators and N holds only (θ̇² − Ω²)S̃ξ
+    (docs/theory/exponential-integrator.md, "Spinning: splits about the spin rate").
+
+    About the structure at rest, N = θ̇²S̃ξ oscillates with the stiffened modes and the steps
+    resolve it: spun to 20 rad/s, 10 601 steps (n = 5) where DOP853 takes 1 289. The ramp
+    is cut where θ̇² crosses multiples of μ1 (the clamped beam's lowest bending μ, so a stiff
+    beam is cut less), at most :data:`SPIN_SPLITS_MAX` pieces, each split about the middle of its
+    band of θ̇²; the coast after t_f about w_f, where N = 0 and the free vibration is exact.
+    A band where the structure has no oscillating modes (TLAM past its divergence speed)
+    keeps the rest split. None when nothing spins."""
+    from .exponential import rest_split
+
+    if maneuver.hub != "prescribed" or maneuver.final_rate_rad_s == 0.0:
+        return None
+    wf, tf = maneuver.final_rate_rad_s, maneuver.duration_s
+    mu1 = float(bending_modes(matrices)[0][0])
+    pieces = int(min(SPIN_SPLITS_MAX, max(1, np.ceil(wf * wf / mu1))))
+    # θ̇(t) rises monotonically from 0 to w_f over the ramp: the cuts from a fine table of it
+    grid = np.linspace(0.0, tf, 4001)
+    bands = np.linspace(0.0, wf * wf, pieces + 1)
+    cuts = np.interp(bands, maneuver.rate(grid) ** 2, grid)
+
+    def about(rate2: float) -> tuple:
+        try:
+            return rest_split(matrices, False, False, tip2, foam,
+                              spin_rate_rad_s=float(np.sqrt(rate2))).as_tuple()
+        except ValueError:
+            return rest
+
+    plan = [(0.0 if k == 0 else float(cuts[k]), about(0.5 * (bands[k] + bands[k + 1])))
+            for k in range(pieces)]
+    plan.append((float(tf), about(wf * wf)))
+    return tuple(plan)
 
 
 def _from_modal(prepared: _Model, y: np.ndarray) -> np.ndarray:

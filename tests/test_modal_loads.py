@@ -25,19 +25,19 @@ _F, _MAT, _VEC, _IVEC = nb.float64, nb.float64[:, ::1], nb.float64[::1], nb.int6
 
 @functools.cache
 def _full_entry():
-    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _MAT, _MAT, _MAT))
-    def entry(t, modal, loads, ints, reals, mu, coupling, cvecs, work):
+    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _MAT, _MAT, _F, _MAT))
+    def entry(t, modal, loads, ints, reals, mu, coupling, cvecs, rate2, work):
         full_load.call_full_load(t, modal, 0, loads, 0, ints, reals, mu, coupling, cvecs,
-                                 work)
+                                 rate2, work)
     return entry
 
 
 @functools.cache
 def _simplified_entry():
-    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _VEC))
-    def entry(t, modal, loads, ints, reals, mu, spin, hub_row, hub_load, w):
+    @nb.njit(nb.void(_F, _MAT, _MAT, _IVEC, _VEC, _VEC, _MAT, _VEC, _VEC, _F, _VEC))
+    def entry(t, modal, loads, ints, reals, mu, spin, hub_row, hub_load, rate2, w):
         exponential._call_lean_load(t, modal, 0, loads, 0, ints, reals, mu, spin, hub_row,
-                                    hub_load, w)
+                                    hub_load, rate2, w)
     return entry
 
 
@@ -48,12 +48,13 @@ def _modal_load(t, xi, prepared, system) -> np.ndarray:
     loads = np.zeros((1, mu.size))
     modal = np.ascontiguousarray(xi.reshape(1, -1))
     ints, reals = system[0], system[1]
+    rate2 = float(split[12][0])
     if split[-2][0] == 1:
         _simplified_entry()(t, modal, loads, ints, reals, mu, split[6], split[7], split[8],
-                            np.zeros(mu.size))
+                            rate2, np.zeros(mu.size))
     else:
         coupling, cvecs = split[10:12]
-        _full_entry()(t, modal, loads, ints, reals, mu, coupling, cvecs,
+        _full_entry()(t, modal, loads, ints, reals, mu, coupling, cvecs, rate2,
                       np.zeros((full_load.SCRATCH_ROWS, coupling.shape[1])))
     return loads[0]
 
@@ -89,9 +90,14 @@ def _kernel_load(t, xi, prepared, system) -> np.ndarray:
     return to_modal @ d[velocities] + mu * xi[:m]
 
 
-def _worst_difference(maneuver, model, modes, full, seed=1) -> float:
+def _worst_difference(maneuver, model, modes, full, seed=1, spin_rate=0.0) -> float:
     prepared, system = _prepare(SAT, maneuver, model, modes, "dynamic" if full else "none",
                                 method="exponential")
+    if spin_rate:
+        # the split about the structure spinning at Ω (a spin-up's pieces)
+        split = exponential.rest_split(prepared.matrices, full, False, prepared.tip2,
+                                       prepared.foam, spin_rate_rad_s=spin_rate)
+        prepared = dataclasses.replace(prepared, split=split.as_tuple())
     mu = prepared.split[0]
     rng = np.random.default_rng(seed)
     worst = 0.0
@@ -124,6 +130,14 @@ def test_full_load_equals_the_kernel_path(maneuver, model, modes):
 @pytest.mark.parametrize("model", ["foam", "tlam"])
 def test_simplified_load_equals_the_kernel_path(maneuver, model):
     assert _worst_difference(maneuver, model, 6, full=False) < 1e-11
+
+
+@pytest.mark.parametrize("full", [False, True], ids=["simplified", "full"])
+@pytest.mark.parametrize("model,rate", [("foam", 1.0), ("foam", 15.0), ("tlam", 1.2)])
+def test_loads_of_a_split_about_a_spin_rate(full, model, rate):
+    # N = Ψᵀ(M0ẍ + K(Ω)x) in the modes of K(Ω) = K0 − Ω²(spin mass): the loads subtract
+    # what the oscillators hold; a dropped Ω² term reads ≥ 1e-3 here
+    assert _worst_difference(SpinUp(20.0, 20.0), model, 5, full, spin_rate=rate) < 1e-11
 
 
 def test_full_load_on_other_satellites():
