@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import ast
 import inspect
+import linecache
 import math
 import operator
 
@@ -467,17 +468,42 @@ class _Rewrite(ast.NodeTransformer):
         return self._store(node.target, value, node)
 
 
-def _definitions(filename: str) -> dict:
-    """The function definitions of a source file by the line they start on (their first
-    decorator's): the file is parsed once for all its kernels, not once per function."""
-    with open(filename, encoding="utf-8") as source:
-        tree = ast.parse(source.read(), filename)
-    return {(node.decorator_list[0].lineno if node.decorator_list else node.lineno): node
-            for node in ast.walk(tree) if isinstance(node, ast.FunctionDef)}
+def _code_lines(code) -> int:
+    """The last source line of ``code`` and the code objects inside it."""
+    last = code.co_firstlineno
+    for _, end, _, _ in code.co_positions():
+        if end is not None:
+            last = max(last, end)
+    for constant in code.co_consts:
+        if hasattr(constant, "co_positions"):
+            last = max(last, _code_lines(constant))
+    return last
 
 
-# the parsed kernel files of this process, until each of their functions is rewritten
-_PARSED: dict[str, dict] = {}
+def _definition(function):
+    """The definition of ``function`` (a module-level one) parsed from its own lines of its
+    file, its decorators included: parsing each kernel file whole cost ~60 ms of a cold
+    start. Whatever this cannot slice (an indented definition, lines that do not parse on
+    their own) comes from the whole file."""
+    code = function.__code__
+    lines = linecache.getlines(code.co_filename)
+    first = code.co_firstlineno
+    if lines and first <= len(lines) and not lines[first - 1][:1].isspace():
+        try:
+            tree = ast.parse("".join(lines[first - 1:_code_lines(code)]), code.co_filename)
+        except SyntaxError:
+            tree = None
+        if tree is not None and len(tree.body) == 1 and isinstance(tree.body[0], ast.FunctionDef):
+            ast.increment_lineno(tree, first - 1)
+            return tree.body[0]
+    with open(code.co_filename, encoding="utf-8") as source:
+        tree = ast.parse(source.read(), code.co_filename)
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.FunctionDef)
+                and (node.decorator_list[0].lineno if node.decorator_list else node.lineno)
+                == first):
+            return node
+    return None
 
 
 def lean_ops(function, ssa: bool = True):
@@ -487,15 +513,8 @@ def lean_ops(function, ssa: bool = True):
     pipeline without SSA (:func:`lean_pipeline`), module constants assigned to a variable
     are plain values."""
     filename = function.__code__.co_filename
-    first = function.__code__.co_firstlineno
     try:
-        # a definition is taken from its file's parse (the rewrite changes it); a function
-        # decorated a second time has its file parsed again
-        if filename not in _PARSED:
-            _PARSED[filename] = _definitions(filename)
-        definition = _PARSED[filename].pop(first, None)
-        if definition is None:
-            definition = _definitions(filename).get(first)
+        definition = _definition(function)
     except (OSError, SyntaxError):
         definition = None
     if definition is None or definition.name != function.__name__:

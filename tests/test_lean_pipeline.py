@@ -108,8 +108,11 @@ from amm.maneuvers import SpinUp, TorqueSlew
 from amm.simulation import simulate
 out = []
 for maneuver in (TorqueSlew(300.0, 15.0), SpinUp(1.0, 20.0)):
-    for options in ({}, {"coordinates": "assumed"}, {"modes": 12, "method": "exponential"}):
-        run = simulate(amm.PAPER_SATELLITE, maneuver, "foam", 0.5, samples=5, **options)
+    for options in ({}, {"coordinates": "assumed"}, {"modes": 12, "method": "exponential"},
+                    {"full": True, "method": "compiled", "t_end_s": 0.05},
+                    {"full": True, "method": "exponential", "t_end_s": 0.05}):
+        options = {"t_end_s": 0.5, **options}
+        run = simulate(amm.PAPER_SATELLITE, maneuver, "foam", samples=5, **options)
         out.append([run.steps, run.rejected, run.evaluations, run.q2.tolist(),
                     run.tip_deflection_m.tolist()])
 print(json.dumps(out))
@@ -128,7 +131,7 @@ def test_the_kernels_in_pure_python_compute_what_the_compiled_ones_do(tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     python = _fly(dict(env, NUMBA_DISABLE_JIT="1"))
     jitted = _fly(dict(env, NUMBA_CACHE_DIR=str(tmp_path)))
-    assert len(python) == len(jitted) == 6
+    assert len(python) == len(jitted) == 10
     for a, b in zip(python, jitted, strict=True):
         assert a[:3] == b[:3]  # steps, rejected steps, evaluations
         assert a[3] == b[3] and a[4] == b[4]
