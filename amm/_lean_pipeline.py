@@ -3,7 +3,7 @@ intrinsics typed without numba's per-call-site refresh.
 
 Both are for the functions :func:`amm.kernels.jit` compiles without reference counting (every
 maneuver kernel and integrator). Measured on the cold start of every maneuver path
-(``compare.bench.compile_time.PATHS_SCRIPT``, docs/guide/performance.md): 5.4 → 4.3 s of CPU
+(``compare.bench.compile_time.PATHS_SCRIPT``, docs/guide/performance.md): 5.8 → 4.6 s of CPU
 together with ``x ** 2`` as ``x * x`` (:mod:`amm._lean_ops`), the samples and step counts of
 every path bit-identical, the kernels' machine code instruction for instruction the same.
 """
