@@ -152,7 +152,7 @@ class _Model:
 def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
              axial: str, cutoff_rad_s: float | None = None,
              coordinates: str = "assumed", method: str = "compiled",
-             rtol: float = DEFAULT_RTOL) -> tuple[_Model, tuple]:
+             rtol: float = DEFAULT_RTOL, spin_splits: bool = True) -> tuple[_Model, tuple]:
     if satellite.plane != "in":
         raise ValueError("maneuvers are modelled for in-plane bending only (plane='in'), "
                          f"got plane={satellite.plane!r}")
@@ -192,7 +192,7 @@ def _prepare(satellite: Satellite, maneuver: Maneuver, model: str, modes: int,
         # flown in the shifted coordinates of amm.shifted_hub)
         split = rest_split(matrices, axial == "dynamic", free, tip2, foam).as_tuple()
         plan = None
-        if axial == "none" and not free:
+        if axial == "none" and not free and spin_splits:
             plan = _spin_plan(matrices, maneuver, tip2, foam, split)
         cap = np.inf
         if axial == "dynamic":
@@ -321,7 +321,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
              max_steps: int = DEFAULT_MAX_STEPS,
              residual_cutoff_rad_s: float = DEFAULT_CUTOFF_RAD_S,
              progress: Callable[[float], None] | None = None,
-             coordinates: str = "modal") -> Trajectory:
+             coordinates: str = "modal", spin_splits: bool = True) -> Trajectory:
     """Fly a maneuver from rest and return the sampled trajectory.
 
     Parameters
@@ -374,6 +374,12 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
         default: one n×n product per right-hand side instead of three) or in the assumed-mode
         coordinates q2 themselves. Either way the error is measured on (θ, θ̇, q2, u2), so the
         step sequence and the outputs agree to round-off (docs/theory/time-integration.md).
+    spin_splits : bool
+        Exponential method, prescribed spin-up, simplified model: fly the ramp in pieces and
+        the coast, each split about the beam spinning at a rate of its own (default; at 20
+        rad/s 3.6× fewer steps on n = 5, 7.8× on n = 40). False splits every piece about the
+        beam at rest, which is what the pieces are measured against (`flexsat bench
+        maneuvers`; docs/theory/exponential-integrator.md).
 
     Returns
     -------
@@ -385,6 +391,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     """
     _check(maneuver, model, t_end_s, modes, full, axial, method, rtol, atol, samples)
     check_choice(coordinates, "coordinates", COORDINATES)
+    check_flag(spin_splits, "spin_splits")
     if fixed_step_s is not None:
         if method == "scipy":
             raise ValueError("fixed_step_s needs method='compiled' or 'residual'")
@@ -408,7 +415,7 @@ def simulate(satellite: Satellite, maneuver: Maneuver, model: str = "foam",
     # scipy's reference and the exponential method's kernel path work in q2 itself
     prepared, system = _prepare(satellite, maneuver, model, modes, treatment, cutoff,
                                 coordinates if method in ("compiled", "auto") else "assumed",
-                                method=method, rtol=float(rtol))
+                                method=method, rtol=float(rtol), spin_splits=spin_splits)
     method = prepared.method
     t_end = float(t_end_s)
     # (bounded: a t_end near the float range over a small cap overflows to inf)

@@ -111,3 +111,28 @@ def test_pieces_too_short_to_step_are_merged():
     assert pieces == [(0.0, 7.353), (7.353, 7.5)]
     pieces = _segments(FAST, 7.353 + 1e-12, (7.353,))
     assert pieces == [(0.0, 7.353 + 1e-12)]
+
+
+def test_spin_splits_off_is_the_split_about_rest():
+    # the baseline the pieces are measured against (flexsat bench maneuvers): the same run
+    # about rest takes the steps it took before the pieces (10 601 at n = 5, rtol 1e-8)
+    kwargs = dict(modes=5, samples=51, rtol=1e-8, atol=1e-10, method="exponential")
+    pieces = simulate(SAT, FAST, "foam", 25.0, **kwargs)
+    rest = simulate(SAT, FAST, "foam", 25.0, spin_splits=False, **kwargs)
+    assert rest.steps > 3 * pieces.steps
+    prepared, _ = _prepare(SAT, FAST, "foam", 5, "none", method="exponential",
+                           spin_splits=False)
+    assert prepared.split_plan is None
+    with pytest.raises(ValueError, match="spin_splits must be True or False"):
+        simulate(SAT, FAST, "foam", 1.0, spin_splits="no")
+
+
+def test_spin_up_bench_rows():
+    from compare.bench.spin_up import fly_spin_up, spin_up_markdown
+
+    runs = fly_spin_up(modes_list=(3,), rtols=(1e-6,), repeat=1)
+    assert [r.label for r in runs] == ["DOP853", "exponential, about rest",
+                                       "exponential, in pieces"]
+    assert all(r.tip_error_m < 1e-6 for r in runs)
+    text = spin_up_markdown(runs)
+    assert "| 3 | 1e-06 |" in text and text.count("\n| exponential, in pieces |") == 1

@@ -21,6 +21,7 @@ from amm.maneuvers import TorqueSlew
 from amm.matrices import modal_matrices
 from amm.simulation import _prepare, simulate, sweep
 from compare.bench.maneuver_baselines import fly_baseline, lean_rhs, straightforward_rhs
+from compare.bench.spin_up import spin_up_markdown
 from compare.bench.stiff import stiff_markdown
 
 __all__ = ["WorkPrecisionRow", "work_precision", "baseline_rows",
@@ -166,7 +167,7 @@ def bench_markdown() -> str:
     lines += [""]
     lines += ["## Work-precision, compiled DOP853, n = 5", ""]
     lines += _table(work_precision())
-    lines += ["", stiff_markdown()]
+    lines += ["", stiff_markdown(), "", spin_up_markdown()]
 
     taus = np.linspace(10.0, 300.0, 64)
     single = _best(5)
