@@ -62,7 +62,7 @@ STATUS_OK, STATUS_BOUND, STATUS_NONFINITE, STATUS_STEP, STATUS_CHUNK = 0, 1, 2, 
 _F, _I, _VEC, _MAT = nb.float64, nb.int64, nb.float64[::1], nb.float64[:, ::1]
 _IVEC = nb.int64[::1]
 SPLIT_TYPES = (_VEC, _MAT, _MAT, _IVEC, _IVEC, _VEC, _MAT, _VEC, _VEC, _VEC, *FULL_LOAD_TYPES,
-               _VEC, _IVEC, _VEC)
+               _VEC, _IVEC, _IVEC, _VEC)
 WORKSPACE_TYPES = (_VEC, nb.int64[:, ::1])
 _INTEGRATE_SIG = nb.types.Tuple((_I, _I, _F, _I, _I, _I, _F, nb.boolean))(
     _VEC, _F, _F, _VEC, _F, _F, _I, _VEC, _I, _F, nb.types.Tuple(SYSTEM_TYPES),
@@ -195,8 +195,21 @@ class ModalSplit:
         return (self.mu, self.psi, self.to_modal, self.positions, self.velocities, self.tip,
                 given(self.spin, (m, m)), given(self.hub_row, m), given(self.hub_load, m),
                 given(self.damping, m), *full, np.array([self.spin_rate_rad_s ** 2]),
+                _envelope(self.psi),
                 np.array([1 if self.spin is not None else 2, int(self.per_step)],
                          dtype=np.int64), np.ones(1))
+
+
+def _envelope(psi: np.ndarray) -> np.ndarray:
+    """(first, last + 1) nonzero column of each row of Ψ, the first m entries and the last m:
+    the full model's modes are block-diagonal (hub–bending, axial), so each physical
+    coordinate is a sum over its block's modes only. The skipped products are exact zeros:
+    the sums are the same to the bit."""
+    m = psi.shape[0]
+    nonzero = psi != 0.0
+    first = np.where(nonzero.any(axis=1), nonzero.argmax(axis=1), 0)
+    last = np.where(nonzero.any(axis=1), m - nonzero[:, ::-1].argmax(axis=1), 0)
+    return np.ascontiguousarray(np.concatenate([first, last]), dtype=np.int64)
 
 
 def modal_split(mass: np.ndarray, stiffness: np.ndarray, positions: np.ndarray,
@@ -537,7 +550,7 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
     one in :func:`amm.full_load._full_load` (``lean_flag[0]`` 1 and 2).
     """
     (mu, psi, to_modal, positions, velocities, tip, spin, hub_row, hub_load, damping,
-     coupling, coupling_vecs, reference, lean_flag, memory) = split
+     coupling, coupling_vecs, reference, envelope, lean_flag, memory) = split
     ints, reals, _ops, _vecs = system
     simplified = lean_flag[0] == 1
     # per step (the full model): the error is the estimate times h/h_ref, of order 5
@@ -673,10 +686,11 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                 interpolated = (-0.125 * loads[0, k] + 0.75 * loads[4, k]
                                 + 0.375 * loads[3, k])
                 error_time[0, r * m + k] = h * defect[r, k] * (loads[6, k] - interpolated)
-        # the new state and both estimates in physical coordinates, in one pass over Ψ
+        # the new state and both estimates in physical coordinates, in one pass over Ψ (each
+        # row over its nonzero columns)
         for i in range(m):
             x = v = ex = ev = tx = tv = 0.0
-            for j in range(m):
+            for j in range(envelope[i], envelope[m + i]):
                 p_ij = psi[i, j]
                 x += p_ij * modal[2, j]
                 v += p_ij * modal[2, m + j]
