@@ -680,9 +680,11 @@ def signal_cases() -> list[Case]:
         return flags
 
     return [
+        # (400 s: the default 40 s now finishes within the 4 s before the signal)
         Case("signals", "simulate 40 modes, SIGINT", ["simulate", "torque", "--model",
-                                                      "foam", "--modes", "40", "--csv",
-                                                      "t.csv", "--plot", "t.png"],
+                                                      "foam", "--modes", "40", "--t-end",
+                                                      "400", "--csv", "t.csv", "--plot",
+                                                      "t.png"],
              codes=(130,), sigint_after=4.0, after=no_partial),
         Case("signals", "sweep, SIGINT then resume", [*SW[:-2], "--out", "sw", "--param",
                                                       "omega=0:5:3000"],
