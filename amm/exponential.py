@@ -75,7 +75,7 @@ def _lean(signature):
     """Compiled helper of the integrator: no CPython wrapper, no reference counting (none of
     them allocates or keeps an array; counting the array arguments of each call cost ~190 ns
     per load of the full model, measured 450 → 260 ns), float division as numpy's."""
-    return jit(signature, refcounts=False, wrapper=False)
+    return jit(signature, refcounts=False, wrapper=False, ssa=False)
 
 
 DAMP_ABOVE = 1.0
@@ -535,7 +535,7 @@ def workspace(n_state: int, split: tuple, system: tuple) -> tuple:
                    (1, 2 * m), (1, n), (n,)])
 
 
-@jit(_INTEGRATE_SIG, refcounts=False)
+@jit(_INTEGRATE_SIG, refcounts=False, ssa=False)
 def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, system, split,
               fixed_step, max_step, h_start, rejected_before, kernel, y_out, y_stop, arrays):
     """Integrate from ``t0`` towards ``t_end``; the same contract as
@@ -761,8 +761,8 @@ def integrate(y0, t0, t_end, t_out, rtol, atol, max_steps, tip2, i2, bound, syst
                     n1, n5, n4 = loads[0, k], loads[4, k], loads[3, k]
                     d1 = (-3.0 * n1 + 4.0 * n5 - n4) / h
                     d2 = (2.0 * n1 - 4.0 * n5 + 2.0 * n4) / (h * h)
-                    p = n1 + theta * h * (d1 + theta * h * d2)
-                    x = rho * x + (1.0 - rho) * (p - 2.0 * d2 / mu[k]) / mu[k]
+                    pv = n1 + theta * h * (d1 + theta * h * d2)
+                    x = rho * x + (1.0 - rho) * (pv - 2.0 * d2 / mu[k]) / mu[k]
                     v = rho * v + (1.0 - rho) * (d1 + 2.0 * theta * h * d2) / mu[k]
                 modal[1, k] = x
                 modal[1, m + k] = v

@@ -51,7 +51,7 @@ _V1, _RC, _GC, _KC, _HUB, _V2, _SCALARS = 0, 1, 2, 3, 4, 5, 6
 
 
 @jit(nb.void(_F, _MAT, _I, _MAT, _I, _IVEC, _VEC, _VEC, _MAT, _MAT, _F, _MAT),
-     refcounts=False, wrapper=False)
+     refcounts=False, wrapper=False, ssa=False)
 def _full_load(t, modal, row, loads, out_row, ints, reals, mu, coupling, cvecs, split_rate2,
                work):
     """loads[out_row] = N at modal[row] = (ξ, ξ̇) (see the module docstring), the modes of the
