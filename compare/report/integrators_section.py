@@ -22,6 +22,10 @@ _STYLE = {"DOP853, simplified n = 5": ("o-", "C0"),
           "exponential, full n = 5": ("D-", "C3")}
 
 
+def _decade(rtol: float) -> bool:
+    return abs(math.log10(rtol) - round(math.log10(rtol))) < 1e-9
+
+
 def integrators_figure(study: IntegratorStudy) -> Figure:
     """Tip error against wall time, one curve per family; the DOP853 references of the stiff
     models as single points (their cost is the same at any tolerance)."""
@@ -32,7 +36,7 @@ def integrators_figure(study: IntegratorStudy) -> Figure:
         if runs:
             axes.loglog([r.wall_s * 1e3 for r in runs], [max(r.tip_error_m, 1e-14) for r in runs],
                         marker, color=color, ms=4, label=label)
-            for r in runs:
+            for r in (r for r in runs if _decade(r.rtol)):
                 axes.annotate(f"{r.rtol:.0e}", (r.wall_s * 1e3, max(r.tip_error_m, 1e-14)),
                               fontsize=6, xytext=(3, 3), textcoords="offset points")
     for reference in study.references:
@@ -83,11 +87,16 @@ def integrators_lines(study: IntegratorStudy, figure: str) -> list[str]:
              "structure's modes at rest exactly and steps only the nonlinear rest "
              "(docs/theory/exponential-integrator.md); `method=\"auto\"` takes it above "
              "300 rad/s. Tip error: max difference at 401 samples against DOP853 at rtol 1e-11 "
-             "on the same model (single runs: times vary from run to run, errors do not).", "",
+             "on the same model (best of 3: times vary from run to run, errors do not). Every "
+             "family is flown on one ladder, three rungs a decade from rtol 1e-5 to 1e-9; the "
+             "table shows the decade rungs, the ratios below use every rung "
+             "(`integrators.json` holds them all).", "",
              f"![Maneuver integrators]({figure})", "",
              "| model | integrator | rtol | tip error (m) | steps | time (ms) |",
              "|---|---|---:|---:|---:|---:|"]
     for r in study.runs:
+        if not _decade(r.rtol):
+            continue
         integrator, model = r.family.split(", ", 1)
         lines.append(f"| {model} | {integrator} | {r.rtol:.0e} | {r.tip_error_m:.1e} | "
                      f"{r.steps} | {r.wall_s * 1e3:.1f} |")
@@ -101,8 +110,6 @@ def integrators_lines(study: IntegratorStudy, figure: str) -> list[str]:
               "| tip error ≤ (m) | comparison | run | baseline | ratio |",
               "|---:|---|---|---|---:|"]
     for level, name, run, base, ratio in target_ratios(list(study.runs)):
-        if level == 1e-6:
-            continue
         text = "—" if math.isnan(ratio) else f"{ratio:.1f}×"
         lines.append(f"| {level:.0e} | {name} | {_describe(run)} | {_describe(base)} | "
                      f"{text} |")

@@ -220,7 +220,7 @@ def _convergence(folder: Path, settings: StudySettings, tick: Tick, points, work
 
 
 def _integrators(folder: Path, tick: Tick) -> Section:
-    study = fly_families(REPORT_FAMILIES, repeat=1)
+    study = fly_families(REPORT_FAMILIES, repeat=3)
     tick("integrators: runs")
     _render(folder, {"integrators.png": integrators_figure(study)}, tick)
     return Section({"integrators": integrators_payload(study)},

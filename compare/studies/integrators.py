@@ -21,7 +21,7 @@ from amm.maneuvers import TorqueSlew
 from amm.simulation import simulate
 
 __all__ = ["Family", "StiffRun", "IntegratorStudy", "fly_families", "REPORT_FAMILIES",
-           "cheapest", "target_ratios", "ERROR_LEVELS_M", "CASE"]
+           "cheapest", "target_ratios", "ERROR_LEVELS_M", "CASE", "REPORT_LADDER"]
 
 CASE = TorqueSlew(300.0, 15.0)
 ERROR_LEVELS_M = (1e-6, 1e-7, 1e-8)
@@ -115,13 +115,18 @@ def fly_families(families, repeat: int = 3, t_end_s: float = 40.0,
     return IntegratorStudy(tuple(runs), yardsticks)
 
 
+# three rungs a decade from 1e-5 to 1e-9 for every family, as the bench's ladder: the cheapest
+# run meeting a level must not depend on which family happens to have a rung just under it
+# (with two to four decade rungs a family the full model read 4.0x at 1e-7 m for 1.7x)
+REPORT_LADDER = (1e-5, 5e-6, 2e-6, 1e-6, 5e-7, 2e-7, 1e-7, 5e-8, 2e-8, 1e-8, 5e-9, 2e-9, 1e-9)
 REPORT_FAMILIES = (
-    Family("DOP853, simplified n = 5", 5, False, "compiled", (1e-6, 1e-8, 1e-10)),
-    Family("exponential, simplified n = 5", 5, False, "exponential", (1e-7, 1e-8, 1e-9, 1e-10)),
-    Family("exponential, simplified n = 40", 40, False, "exponential", (1e-7, 1e-8, 1e-9)),
-    Family("exponential, full n = 5", 5, True, "exponential", (1e-8, 1e-9)),
+    Family("DOP853, simplified n = 5", 5, False, "compiled", REPORT_LADDER),
+    Family("exponential, simplified n = 5", 5, False, "exponential", REPORT_LADDER),
+    Family("exponential, simplified n = 40", 40, False, "exponential", REPORT_LADDER),
+    Family("exponential, full n = 5", 5, True, "exponential", REPORT_LADDER),
 )
-"""The report's share of the study: what it costs is the DOP853 references (n = 40: ~1 s)."""
+"""The report's share of the study: what it costs is the DOP853 references (n = 40: ~1 s);
+the 52 runs add ~0.5 s at three repeats."""
 
 
 def cheapest(runs: list[StiffRun], labels, level_m: float) -> StiffRun | None:
