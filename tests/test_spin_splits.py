@@ -136,3 +136,22 @@ def test_spin_up_bench_rows():
     assert all(r.tip_error_m < 1e-6 for r in runs)
     text = spin_up_markdown(runs)
     assert "| 3 | 1e-06 |" in text and text.count("\n| exponential, in pieces |") == 1
+
+
+def test_fourth_order_in_pieces():
+    # fixed steps through the ramp's pieces (each piece's last step shortened to its end):
+    # measured errors 1.1e-6, 5.8e-8, 3.7e-9 m at h = 40, 20, 10 ms (orders 4.20, 3.99)
+    # against 1.4e-3, 2.6e-5, 2.1e-7 m about rest (pre-asymptotic: 5.7, 7.0)
+    maneuver = SpinUp(10.0, 10.0)
+    reference = simulate(SAT, maneuver, "foam", 12.0, modes=5, samples=49, rtol=1e-12,
+                         atol=1e-14, method="compiled")
+
+    def errors(spin_splits):
+        return np.array([_tip_error(reference, simulate(
+            SAT, maneuver, "foam", 12.0, modes=5, samples=49, method="exponential",
+            fixed_step_s=h, spin_splits=spin_splits)) for h in (0.04, 0.02, 0.01)])
+
+    pieces = errors(True)
+    orders = np.log2(pieces[:-1] / pieces[1:])
+    assert np.all(orders > 3.5) and np.all(orders < 4.5), orders
+    assert pieces[-1] < 0.1 * errors(False)[-1]
