@@ -11,6 +11,7 @@ difference at 201 samples against DOP853 at rtol 1e-11 on the same model
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -29,7 +30,8 @@ _RTOLS = (1e-6, 1e-7, 1e-8)
 
 @dataclass(frozen=True)
 class SpinRun:
-    """One run: integrator and split, n, rtol; tip error (m) against the reference; cost."""
+    """One run: integrator and split, n, rtol; tip error (m) against the reference; cost
+    (``wall_s`` the integration, ``setup_s`` the preparation: matrices and splits)."""
 
     label: str
     modes: int
@@ -37,6 +39,7 @@ class SpinRun:
     tip_error_m: float
     steps: int
     wall_s: float
+    setup_s: float = 0.0
 
 
 def _fly(modes: int, rtol: float, method: str, spin_splits: bool = True):
@@ -45,9 +48,20 @@ def _fly(modes: int, rtol: float, method: str, spin_splits: bool = True):
                                spin_splits=spin_splits)
 
 
+def _setup_s(modes: int, method: str, spin_splits: bool, repeat: int) -> float:
+    """Best time of the run's preparation (matrices, the splits: an eigen-solve each)."""
+    best = np.inf
+    for _ in range(max(repeat, 3)):
+        start = time.perf_counter()
+        simulation._prepare(amm.PAPER_SATELLITE, CASE, "foam", modes, "none", method=method,
+                            spin_splits=spin_splits)
+        best = min(best, time.perf_counter() - start)
+    return float(best)
+
+
 def fly_spin_up(modes_list=(5, 40), rtols=_RTOLS, repeat: int = 3) -> list[SpinRun]:
     """Every integrator at every tolerance, best wall of ``repeat`` (DOP853 at n = 40, bound
-    by stability, once and at the middle tolerance only)."""
+    by stability, once and at the middle tolerance only), with the preparation's time."""
     runs = []
     for modes in modes_list:
         reference = _fly(modes, 1e-11, "compiled")
@@ -55,6 +69,7 @@ def fly_spin_up(modes_list=(5, 40), rtols=_RTOLS, repeat: int = 3) -> list[SpinR
                                     ("exponential, about rest", "exponential", True),
                                     ("exponential, in pieces", "exponential", False)):
             stiff = method == "compiled" and modes > 10
+            setup = _setup_s(modes, method, not rest, repeat)
             for rtol in (rtols[len(rtols) // 2],) if stiff else rtols:
                 best = None
                 for _ in range(1 if stiff else repeat):
@@ -63,7 +78,8 @@ def fly_spin_up(modes_list=(5, 40), rtols=_RTOLS, repeat: int = 3) -> list[SpinR
                         best = run
                 error = float(np.max(np.abs(best.tip_deflection_m
                                             - reference.tip_deflection_m)))
-                runs.append(SpinRun(label, modes, rtol, error, best.steps, best.wall_s))
+                runs.append(SpinRun(label, modes, rtol, error, best.steps, best.wall_s,
+                                    setup))
     return runs
 
 
@@ -76,18 +92,21 @@ def spin_up_markdown(runs: list[SpinRun] | None = None) -> str:
              "Wall: best of 3 (DOP853 at n = 40, bound by stability: 1). "
              "\"About rest\": the same runs with every piece split about the structure at "
              "rest (the baseline, in this run).", "",
-             "| integrator | n | rtol | tip error (m) | steps | wall (ms) |",
-             "|---|---:|---:|---:|---:|---:|"]
+             "| integrator | n | rtol | tip error (m) | steps | wall (ms) | set-up (ms) |",
+             "|---|---:|---:|---:|---:|---:|---:|"]
     for r in runs:
         lines.append(f"| {r.label} | {r.modes} | {r.rtol:.0e} | {r.tip_error_m:.1e} | "
-                     f"{r.steps} | {r.wall_s * 1e3:.1f} |")
-    lines += ["", "| n | rtol | steps, about rest / in pieces | wall, about rest / in pieces |",
-              "|---:|---:|---:|---:|"]
+                     f"{r.steps} | {r.wall_s * 1e3:.1f} | {r.setup_s * 1e3:.1f} |")
+    lines += ["", "Wall: the integration; set-up: the run's preparation (the matrices and, in "
+              "pieces, a split of each piece: an eigen-solve each), best of 3.", "",
+              "| n | rtol | steps, about rest / in pieces | wall, about rest / in pieces | "
+              "wall + set-up, about rest / in pieces |", "|---:|---:|---:|---:|---:|"]
     by = {(r.label, r.modes, r.rtol): r for r in runs}
     for r in runs:
         if r.label != "exponential, in pieces":
             continue
         rest = by[("exponential, about rest", r.modes, r.rtol)]
         lines.append(f"| {r.modes} | {r.rtol:.0e} | {rest.steps / r.steps:.1f}x | "
-                     f"{rest.wall_s / r.wall_s:.1f}x |")
+                     f"{rest.wall_s / r.wall_s:.1f}x | "
+                     f"{(rest.wall_s + rest.setup_s) / (r.wall_s + r.setup_s):.1f}x |")
     return "\n".join(lines)
