@@ -231,6 +231,8 @@ def _spin_plan(matrices: ModalMatrices, maneuver: Maneuver, tip2: np.ndarray, fo
     if maneuver.hub != "prescribed" or maneuver.final_rate_rad_s == 0.0:
         return None
     wf, tf = maneuver.final_rate_rad_s, maneuver.duration_s
+    if not np.isfinite(wf * wf):
+        return None  # (w_f² overflows: the run is non-finite from its first step either way)
     mu1 = float(bending_modes(matrices)[0][0])
     pieces = int(min(SPIN_SPLITS_MAX, max(1, np.ceil(wf * wf / mu1))))
     # θ̇(t) rises monotonically from 0 to w_f over the ramp: the cuts from a fine table of it
