@@ -454,8 +454,6 @@ def _to_physical(modal, row, psi, positions, velocities, out, out_row):
 _call_to_physical = by_symbol(_to_physical, "amm.exponential._to_physical")
 
 
-
-
 # stages 2–5, the result, and the check at ¾ of the step
 _STAGE_TIME = np.array([0.5, 0.5, 1.0, 0.5, 1.0, 0.75])
 _STAGE_PROPAGATOR = np.array([0, 0, 1, 0, 1, 2])       # E(½h), E(h) or E(¾h)
